@@ -1,0 +1,27 @@
+# aeroflut: set-up, tests, figures, benchmark.  `make install` then `make test`.
+PYTHON ?= python3
+VENV   ?= .venv
+BIN    := $(VENV)/bin
+
+.PHONY: install test lint figures bench clean
+
+install:
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --upgrade pip >/dev/null
+	$(BIN)/pip install -e ".[dev]"
+
+test:
+	$(BIN)/ruff check aeroflut tests
+	$(BIN)/pytest -q
+
+lint:
+	$(BIN)/ruff check aeroflut tests
+
+figures:
+	$(BIN)/aeroflut figures --out results/
+
+bench:
+	$(BIN)/python -m aeroflut.bench
+
+clean:
+	rm -rf $(VENV) .pytest_cache build *.egg-info

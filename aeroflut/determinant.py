@@ -1,0 +1,141 @@
+"""The exact characteristic determinant of the cantilever, computed stably (MODEL.md 5).
+
+For ``Y' = A Y`` on eta in [0, 1] with ``Y(0) = [0; P0]`` and tip forces zero, the
+determinant is ``det D = det Phi_ff`` with ``Phi = expm(A)``: the paper's [D] (eq. 30).
+``expm(A)`` overflows when A is stiff (small shear flexibility gives eigenvalues of size
+``1/sqrt(E1)``), so D is never formed. Instead the solution is written with *scaled
+exponentials*: each growing mode is referred to the tip, each decaying one to the root,
+
+    Y(eta) = sum_j c_j v_j exp(lambda_j (eta - eta_j)),  eta_j = 1 if Re lambda_j > 0 else 0,
+
+so every factor is bounded by one. The boundary-condition matrix M of this basis is well
+conditioned, and ``log det D = log det M - log det V + sum_{Re lambda > 0} lambda`` holds
+exactly (whatever the split), so `log_det` returns the analytic ``log det D`` without
+overflow. Root finders use ratios ``exp(L1 - L2)``.
+
+Two paths compute it: a batched eigen-decomposition (fast) and, where the eigenvectors are
+ill-conditioned (a defective A, e.g. omega = 0 for divergence), an ordered Schur form
+split into growing / moderate / decaying invariant blocks with `expm` on each.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import expm, schur, solve_sylvester
+
+#: eigenvector condition number above which the Schur path is used
+COND_MAX = 1e7
+#: |Re lambda| (per unit nondimensional length) above which a block is referred to an end
+SPLIT = 2.0
+
+
+def _logdet(M: np.ndarray) -> np.ndarray:
+    sign, logabs = np.linalg.slogdet(M)
+    with np.errstate(divide="ignore"):
+        return np.log(sign.astype(complex)) + logabs
+
+
+def _eig_path(A: np.ndarray, nd: int):
+    w, V = np.linalg.eig(A)
+    grow = w.real > 0
+    root = np.where(grow, np.exp(-w), 1.0)  # |.| <= 1
+    tip = np.where(grow, 1.0, np.exp(w))
+    M = np.concatenate([V[..., :nd, :] * root[..., None, :], V[..., nd:, :] * tip[..., None, :]],
+                       axis=-2)
+    L = _logdet(M) - _logdet(V) + np.sum(np.where(grow, w, 0.0), axis=-1)
+    cond = np.linalg.cond(V)
+    return L, cond, (w, V, M)
+
+
+def _schur_blocks(A: np.ndarray):
+    """Block-diagonal form ``A = W blockdiag(TG, TS, TD) W^-1`` with groups growing,
+    moderate and decaying (Re lambda > SPLIT, |Re| <= SPLIT, < -SPLIT)."""
+    n = A.shape[0]
+    T, Z, n1 = schur(A.astype(complex), output="complex", sort=lambda x: x.real > SPLIT)
+    if n1 < n:
+        T2, Z2, _ = schur(T[n1:, n1:], output="complex", sort=lambda x: x.real >= -SPLIT)
+        Zb = np.eye(n, dtype=complex)
+        Zb[n1:, n1:] = Z2
+        Z = Z @ Zb
+        T = Z.conj().T @ A @ Z
+    ev = np.diag(T).real
+    n2 = n1 + int(np.sum((ev[n1:] >= -SPLIT)))
+    T = np.triu(T)
+    W = Z.copy()
+    # decouple block 1 from blocks 2+3, then block 2 from block 3 (Sylvester equations)
+    for lo, hi in ((slice(0, n1), slice(n1, n)), (slice(n1, n2), slice(n2, n))):
+        if lo.start == lo.stop or hi.start == hi.stop:
+            continue
+        X = solve_sylvester(T[lo, lo], -T[hi, hi], -T[lo, hi])
+        W[:, hi] = W[:, hi] + W[:, lo] @ X
+        T[lo, hi] = 0.0
+    return W, T, n1, n2
+
+
+def _schur_path(A: np.ndarray, nd: int):
+    W, T, n1, n2 = _schur_blocks(A)
+    G, S, D = slice(0, n1), slice(n1, n2), slice(n2, A.shape[0])
+    root = np.eye(A.shape[0], dtype=complex)
+    tip = np.eye(A.shape[0], dtype=complex)
+    root[G, G] = expm(-T[G, G])
+    tip[S, S] = expm(T[S, S])
+    tip[D, D] = expm(T[D, D])
+    M = np.concatenate([W[:nd] @ root, W[nd:] @ tip], axis=0)
+    L = _logdet(M) - _logdet(W) + np.trace(T[G, G])
+    return complex(L), (W, T, n1, n2, M)
+
+
+def log_det(A: np.ndarray, n_disp: int) -> np.ndarray:
+    """``log det D`` of the cantilever for a stack of operators A (..., n, n) [-].
+
+    Exact up to a multiple of 2 pi i; zeros of det D are poles of ``-log``.
+    """
+    A = np.asarray(A)
+    L, cond, _ = _eig_path(A, n_disp)
+    bad = ~(cond < COND_MAX)
+    if np.any(bad):
+        flat_A = A.reshape(-1, *A.shape[-2:])
+        flat_L = L.reshape(-1).copy()
+        for i in np.flatnonzero(bad.reshape(-1)):
+            flat_L[i] = _schur_path(flat_A[i], n_disp)[0]
+        L = flat_L.reshape(L.shape)
+    return L
+
+
+def null_solution(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
+    """The nontrivial solution Y~(eta) (n, len(eta)) at a root of det D (mode shape).
+
+    Normalised so that its largest displacement entry is one; computed with the same
+    scaled basis as `log_det` (the smallest singular vector of M).
+    """
+    W, T, n1, n2, M = _schur_path(np.asarray(A, dtype=complex), n_disp)[1]
+    c = np.linalg.svd(M)[2][-1].conj()
+    n = A.shape[0]
+    G, S, D = slice(0, n1), slice(n1, n2), slice(n2, n)
+    Y = np.empty((n, len(eta)), dtype=complex)
+    for j, x in enumerate(np.asarray(eta, dtype=float)):
+        y = np.zeros(n, dtype=complex)
+        if n1:
+            y += W[:, G] @ (expm(T[G, G] * (x - 1)) @ c[G])
+        if n2 > n1:
+            y += W[:, S] @ (expm(T[S, S] * x) @ c[S])
+        if n > n2:
+            y += W[:, D] @ (expm(T[D, D] * x) @ c[D])
+        Y[:, j] = y
+    return Y
+
+
+class Determinant:
+    """``log det D(p)`` of one operator, counting evaluations (``n_det``).
+
+    The one place determinant evaluations happen, so every solver reports its cost.
+    """
+
+    def __init__(self, op):
+        self.op = op
+        self.n_det = 0
+
+    def __call__(self, p: complex | np.ndarray) -> np.ndarray:
+        p = np.asarray(p)
+        self.n_det += max(p.size, 1)
+        return log_det(self.op.matrix(p), self.op.n_disp)

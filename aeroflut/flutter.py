@@ -1,0 +1,290 @@
+"""Flutter by V-g-f branch tracking and exact refinement (MODEL.md section 6).
+
+At fixed reduced frequency k the harmonic problem is linear in
+``p = omega^2 / (1 + i g)``: structural damping g is the damping the wing needs for
+harmonic motion, so ``g > 0`` means unstable. Each in-vacuo mode is followed as a branch
+``p(k)`` from ``k_max`` down to ``k_min`` (V grows as k falls) by continuation with an
+adaptive step; every sign change of g is then refined by Newton's method on the two
+real unknowns ``(k, omega)`` of ``det D(k, omega^2) = 0``, to machine precision.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .aero import harmonic_load_rows
+from .determinant import Determinant, null_solution
+from .modes import natural_frequencies
+from .operator import Operator, build_operator, mass_rows
+from .roots import secant_log
+from .wing import Wing
+
+
+@dataclass(frozen=True)
+class FlutterPoint:
+    """A neutrally stable (g = 0) point of one branch.
+
+    speed [m/s] free stream; normal_speed V cos(Lambda) [m/s]; frequency omega [rad/s];
+    reduced_frequency k = omega b / V_n [-]; lambda_F = V/(b omega_h) [-];
+    Omega_F = omega/omega_h [-]; mode: branch index (0 = lowest in-vacuo mode);
+    onset: True where g goes from negative to positive as V grows.
+    """
+
+    speed: float
+    normal_speed: float
+    frequency: float
+    reduced_frequency: float
+    lambda_F: float
+    Omega_F: float
+    mode: int
+    onset: bool = True
+
+    @property
+    def frequency_hz(self) -> float:
+        """omega / 2 pi [Hz]."""
+        return self.frequency / (2 * np.pi)
+
+    def to_dict(self) -> dict:
+        return {
+            "speed": self.speed,
+            "normal_speed": self.normal_speed,
+            "frequency": self.frequency,
+            "frequency_hz": self.frequency_hz,
+            "reduced_frequency": self.reduced_frequency,
+            "lambda_F": self.lambda_F,
+            "Omega_F": self.Omega_F,
+            "mode": self.mode,
+            "onset": self.onset,
+        }
+
+
+@dataclass(frozen=True)
+class Branch:
+    """One tracked V-g-f branch: arrays along decreasing k.
+
+    k [-], speed [m/s], frequency [rad/s], damping g [-].
+    """
+
+    mode: int
+    k: np.ndarray
+    speed: np.ndarray
+    frequency: np.ndarray
+    damping: np.ndarray
+    complete: bool = True
+    message: str = ""
+
+
+@dataclass(frozen=True)
+class FlutterResult:
+    """Result of `flutter`.
+
+    flutter : the critical (lowest-speed) crossing, or None when no branch crosses g = 0
+    crossings : every g = 0 crossing found, by speed
+    branches : the tracked V-g-f branches
+    omega_h [rad/s]; natural_frequencies [rad/s]; n_det: determinant evaluations [-];
+    worst_step : largest relative predictor-corrector gap of the tracking (a doubtful
+    branch switch shows as a value near the step limit 0.1)
+    """
+
+    flutter: FlutterPoint | None
+    crossings: tuple[FlutterPoint, ...]
+    branches: tuple[Branch, ...]
+    omega_h: float
+    natural_frequencies: tuple[float, ...]
+    n_det: int
+    worst_step: float
+    message: str = ""
+    wing: Wing | None = field(default=None, repr=False, compare=False)
+
+    @property
+    def success(self) -> bool:
+        return all(b.complete for b in self.branches)
+
+    @property
+    def status(self) -> str:
+        return "ok" if self.flutter is not None else "no_flutter"
+
+    def to_dict(self) -> dict:
+        return {
+            "flutter": None if self.flutter is None else self.flutter.to_dict(),
+            "crossings": [c.to_dict() for c in self.crossings],
+            "omega_h": self.omega_h,
+            "natural_frequencies": list(self.natural_frequencies),
+            "n_det": self.n_det,
+            "worst_step": self.worst_step,
+            "message": self.message,
+        }
+
+
+class _FlutterProblem:
+    """det D(k, p) with one evaluation counter across all k."""
+
+    def __init__(self, wing: Wing):
+        self.wing = wing
+        self.n_det = 0
+        self._ms = mass_rows(wing)
+
+    def operator(self, k: float, density_factor: float = 1.0) -> Operator:
+        w = self.wing
+        rows = self._ms + harmonic_load_rows(
+            k, w.semichord, w.elastic_axis, w.sweep, w.density * density_factor
+        )
+        return build_operator(w, rows)
+
+    def logdet(self, k: float, density_factor: float = 1.0):
+        det = Determinant(self.operator(k, density_factor))
+
+        def f(p):
+            self.n_det += 1
+            return complex(det(p))
+
+        return f
+
+    def solve(self, k: float, guess: complex, density_factor: float = 1.0):
+        f = self.logdet(k, density_factor)
+        return secant_log(f, guess, guess * (1 + 1e-4 + 1e-4j))
+
+
+def _omega_g(p: complex) -> tuple[float, float]:
+    inv = 1 / p
+    return float(inv.real**-0.5) if inv.real > 0 else np.nan, float(inv.imag / inv.real)
+
+
+def _track(prob: _FlutterProblem, mode: int, omega0: float, opts) -> Branch:
+    wing = prob.wing
+    b, cosl = wing.semichord, np.cos(wing.sweep)
+    k_max, k_min = opts.k_max, opts.k_min
+    # homotopy on air density at k_max: from the in-vacuo root to the aeroelastic one
+    p = complex(omega0**2)
+    for s in (0.25, 0.5, 0.75, 1.0):
+        p, _, ok = prob.solve(k_max, p, s)
+        if not ok:
+            return Branch(mode, *(np.array([]),) * 4, complete=False,
+                          message=f"mode {mode}: no aeroelastic root at k = {k_max}")
+    ks, ps = [k_max], [p]
+    dlog = np.log(10) / opts.steps_per_decade
+    h = dlog
+    worst = 0.0
+    message = ""
+    while ks[-1] > k_min * (1 + 1e-12):
+        lk = np.log(ks[-1])
+        k_new = float(np.exp(max(lk - h, np.log(k_min))))
+        if len(ps) >= 2:
+            # linear predictor in log k
+            t = (np.log(k_new) - lk) / (lk - np.log(ks[-2]))
+            pred = ps[-1] + t * (ps[-1] - ps[-2])
+        else:
+            pred = ps[-1]
+        p_new, _, ok = prob.solve(k_new, pred)
+        gap = abs(p_new - pred) / abs(pred)
+        if not ok or gap > 0.1 or abs(p_new - ps[-1]) > 0.3 * abs(ps[-1]):
+            h /= 2
+            if h < dlog / 256:
+                message = f"mode {mode}: tracking stalled at k = {ks[-1]:.4g}"
+                break
+            continue
+        worst = max(worst, gap)
+        ks.append(k_new)
+        ps.append(p_new)
+        omega, _ = _omega_g(p_new)
+        if opts.speed_max is not None and omega * b / (k_new * cosl) > 1.2 * opts.speed_max:
+            break
+        h = min(h * 1.5, dlog) if gap < 0.01 else h
+    k = np.array(ks)
+    og = np.array([_omega_g(p) for p in ps])
+    speed = og[:, 0] * b / (k * cosl)
+    return Branch(mode, k, speed, og[:, 0], og[:, 1], complete=not message, message=message,
+                  ), worst
+
+
+def _refine_crossing(prob: _FlutterProblem, k0: float, omega0: float):
+    """Newton on real (k, omega): det D(k, omega^2) = 0 (MODEL.md section 6)."""
+    x = np.array([k0, omega0])
+    for _ in range(30):
+        k, w = x
+        L0 = prob.logdet(k)(w * w)
+        dk, dw = 1e-7 * k, 1e-7 * w
+        Lk = prob.logdet(k + dk)(w * w)
+        Lw = prob.logdet(k)((w + dw) ** 2)
+        # secant derivatives of f, divided by f: (f(x + dx) - f(x)) / (dx f(x)), exact
+        # ratios so a step comparable to the distance to the root stays a plain secant
+        J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
+        Jr = np.array([J.real, J.imag])
+        try:
+            step = np.linalg.solve(Jr, np.array([-1.0, 0.0]))
+        except np.linalg.LinAlgError:
+            return None
+        # damp wild steps: stay within 20 % of the current point
+        scale = max(1.0, np.max(np.abs(step / x)) / 0.2)
+        x = x + step / scale
+        if np.all(np.abs(step) <= 1e-13 * np.abs(x)):
+            return x
+    return x if np.all(np.abs(step) <= 1e-9 * np.abs(x)) else None
+
+
+def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None = None,
+            k_min: float | None = None, k_max: float | None = None) -> FlutterResult:
+    """Flutter speed and frequency of the wing: every g = 0 crossing of the first modes.
+
+    Parameters override ``wing.analysis``: n_modes [-], speed_max [m/s], k_min, k_max [-].
+    """
+    from dataclasses import replace
+
+    opts = wing.analysis
+    kw = {"n_modes": n_modes, "speed_max": speed_max, "k_min": k_min, "k_max": k_max}
+    opts = replace(opts, **{key: v for key, v in kw.items() if v is not None})
+    modes = natural_frequencies(wing, opts.n_modes)
+    prob = _FlutterProblem(wing)
+    prob.n_det = modes.n_det
+    branches, crossings = [], []
+    worst = 0.0
+    b, cosl, wh = wing.semichord, np.cos(wing.sweep), wing.omega_h
+    for i, w0 in enumerate(modes.frequencies):
+        out = _track(prob, i, w0, opts)
+        if isinstance(out, Branch):
+            branches.append(out)
+            continue
+        br, wst = out
+        branches.append(br)
+        worst = max(worst, wst)
+        g = br.damping
+        for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
+            t = g[j] / (g[j] - g[j + 1])
+            k0 = br.k[j] + t * (br.k[j + 1] - br.k[j])
+            w_0 = br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j])
+            x = _refine_crossing(prob, k0, w_0)
+            if x is None:
+                continue
+            k, w = float(x[0]), float(x[1])
+            v = w * b / (k * cosl)
+            if opts.speed_max is not None and v > opts.speed_max:
+                continue
+            crossings.append(FlutterPoint(
+                speed=v, normal_speed=v * cosl, frequency=w, reduced_frequency=k,
+                lambda_F=v / (b * wh), Omega_F=w / wh, mode=i, onset=bool(g[j] < 0)))
+    crossings.sort(key=lambda c: c.speed)
+    onsets = [c for c in crossings if c.onset]
+    critical = onsets[0] if onsets else (crossings[0] if crossings else None)
+    msgs = [br.message for br in branches if br.message]
+    if critical is None:
+        msgs.insert(0, f"no flutter crossing for k in [{opts.k_min}, {opts.k_max}]"
+                    + (f" below {opts.speed_max} m/s" if opts.speed_max else ""))
+    return FlutterResult(
+        flutter=critical, crossings=tuple(crossings), branches=tuple(branches),
+        omega_h=wh, natural_frequencies=modes.frequencies, n_det=prob.n_det,
+        worst_step=worst, message="; ".join(msgs), wing=wing)
+
+
+def flutter_mode_shape(wing: Wing, point: FlutterPoint, eta: np.ndarray | None = None):
+    """Complex flutter mode along eta = y/l: h [m], theta [rad], normalised so that the
+    largest |h| or |theta| b is one and its phase is zero there."""
+    eta = np.linspace(0, 1, 41) if eta is None else np.asarray(eta)
+    prob = _FlutterProblem(wing)
+    op = prob.operator(point.reduced_frequency)
+    Y = null_solution(op.matrix(point.frequency**2), op.n_disp, eta) * op.scale[:, None]
+    h, th = Y[0], Y[1]
+    ref = h[np.argmax(np.abs(h))] if np.max(np.abs(h)) >= np.max(np.abs(th * wing.semichord)) \
+        else th[np.argmax(np.abs(th))] * wing.semichord
+    return {"eta": eta, "h": h / ref, "theta": th / ref}

@@ -1,0 +1,142 @@
+"""Natural frequencies and in-vacuo mode shapes (MODEL.md section 6, V = 0).
+
+``det D(omega^2)`` is real at V = 0. The search scans omega on a grid finer than the
+closest spacing of the uncoupled bending and torsion families, refines every sign change
+with Brent's method, and looks into every dip of ``|D|`` without a sign change, where a
+double (or nearly double) root could hide; it stops once ``n_modes`` roots are bracketed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from .determinant import Determinant, null_solution
+from .operator import Operator, build_operator, mass_rows
+from .roots import bracketed_real_root, real_value
+from .wing import Wing
+
+#: grid points per smallest uncoupled frequency spacing
+POINTS_PER_SPACING = 24
+
+
+@dataclass(frozen=True)
+class ModesResult:
+    """In-vacuo natural frequencies of the cantilever.
+
+    frequencies : ascending natural frequencies [rad/s]
+    omega_h : reference frequency (C_kk/(m l^4))^(1/2) [rad/s]
+    n_det : determinant evaluations used [-]
+    omega_max : upper end of the scanned range [rad/s]
+    """
+
+    frequencies: tuple[float, ...]
+    omega_h: float
+    n_det: int
+    omega_max: float
+    success: bool = True
+    message: str = ""
+    extras: dict = field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def frequencies_hz(self) -> tuple[float, ...]:
+        """Natural frequencies [Hz]."""
+        return tuple(w / (2 * np.pi) for w in self.frequencies)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d.pop("extras")
+        d["frequencies"] = list(self.frequencies)
+        d["frequencies_hz"] = list(self.frequencies_hz)
+        return d
+
+
+def modal_operator(wing: Wing) -> Operator:
+    """``A(omega^2)`` of the wing in vacuo (mass operator only)."""
+    return build_operator(wing, mass_rows(wing))
+
+
+def _frequency_step(wing: Wing, omega: float) -> float:
+    """Grid step [rad/s]: a fraction of the closest uncoupled family spacing near omega."""
+    wh = wing.omega_h
+    wt = np.sqrt(wing.stiffness.GJ_eff / (wing.pitch_inertia * wing.semispan**2))
+    bending = 2 * np.pi * np.sqrt(max(omega, wh) * wh)  # d omega / dn of (n pi)^2 omega_h
+    torsion = np.pi * wt
+    return min(bending, torsion) / POINTS_PER_SPACING
+
+
+def natural_frequencies(
+    wing: Wing, n_modes: int | None = None, *, omega_max: float | None = None
+) -> ModesResult:
+    """The lowest natural frequencies of the wing, none missed (MODEL.md section 6).
+
+    Parameters
+    ----------
+    wing : the wing (density is irrelevant here)
+    n_modes : number of modes wanted (default ``wing.analysis.n_modes``)
+    omega_max : instead, every frequency below this bound [rad/s]
+    """
+    n_modes = wing.analysis.n_modes if n_modes is None else n_modes
+    det = Determinant(modal_operator(wing))
+    logf = lambda w: complex(det(w * w))  # noqa: E731
+    roots: list[float] = []
+    w_lo = 1e-3 * wing.omega_h
+    l_lo = logf(w_lo)
+    while True:
+        # next block of grid points (vectorised determinant)
+        grid = [w_lo]
+        while len(grid) < 64:
+            grid.append(grid[-1] + _frequency_step(wing, grid[-1]))
+        grid = np.array(grid)
+        if omega_max is not None:
+            grid = grid[grid <= omega_max]
+            if grid[-1] < omega_max:
+                grid = np.append(grid, omega_max)
+        L = np.concatenate([[l_lo], det(grid[1:] ** 2)])
+        ref = np.maximum(L[:-1].real, L[1:].real)
+        va, vb = real_value(L[:-1], ref), real_value(L[1:], ref)
+        for i in range(len(grid) - 1):
+            if va[i] == 0 or va[i] * vb[i] < 0:
+                roots.append(bracketed_real_root(logf, grid[i], grid[i + 1]))
+            elif 0 < i and L[i].real < min(L[i - 1].real, L[i + 1].real):
+                roots.extend(_dip_roots(logf, grid[i - 1], grid[i + 1], L[i].real))
+        w_lo, l_lo = grid[-1], L[-1]
+        done_n = omega_max is None and len(roots) >= n_modes
+        if done_n or (omega_max is not None and w_lo >= omega_max):
+            break
+        if len(roots) == 0 and w_lo > 1e4 * wing.omega_h:
+            break
+    roots = sorted(set(roots))
+    if omega_max is None:
+        roots = roots[:n_modes]
+    ok = omega_max is not None or len(roots) >= n_modes
+    return ModesResult(
+        frequencies=tuple(float(r) for r in roots),
+        omega_h=wing.omega_h,
+        n_det=det.n_det,
+        omega_max=float(w_lo),
+        success=ok,
+        message="" if ok else f"found {len(roots)} of {n_modes} modes",
+    )
+
+
+def _dip_roots(logf, a: float, b: float, depth_ref: float) -> list[float]:
+    """A dip of |D| with no sign change: a double root if |D| falls by ~e^-25 there."""
+    res = minimize_scalar(lambda w: logf(w).real, bounds=(a, b), method="bounded",
+                          options={"xatol": 1e-12 * b})
+    neighbours = max(logf(a).real, logf(b).real)
+    if res.fun < neighbours - 25.0:
+        return [float(res.x), float(res.x)]
+    return []
+
+
+def mode_shape(wing: Wing, omega: float, eta: np.ndarray | None = None) -> dict[str, np.ndarray]:
+    """In-vacuo mode shape at natural frequency omega [rad/s]: h [m], theta [rad] along
+    eta = y/l (normalised to a unit largest displacement)."""
+    eta = np.linspace(0, 1, 41) if eta is None else np.asarray(eta)
+    op = modal_operator(wing)
+    Y = null_solution(op.matrix(omega**2), op.n_disp, eta)
+    Y = Y * op.scale[:, None]
+    return {"eta": eta, "h": Y[0], "theta": Y[1]}

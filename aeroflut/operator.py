@@ -1,0 +1,162 @@
+"""The first-order ODE operator ``Y' = A(p) Y`` of the uniform wing (MODEL.md section 5).
+
+State, in the order used everywhere (WR, 8 entries; FW drops phi and B_w, 6 entries)::
+
+    Y = [h, theta, psi, phi | N, T, M_b, B_w]
+         displacements        conjugate forces (T = M_tau - M_w + e N, the total torque)
+
+Root (y = 0): the displacements vanish; tip (y = l): the forces vanish.
+
+The constitutive relations are written in *mixed* form: bending block as stiffness,
+transverse shear as compliance (``gamma = F [N, M_w]``). The classical section (R = 0,
+F = 0) is then not a singular limit but the same equations with ``gamma = gamma_w = 0``,
+which is the constrained classical system exactly; ``R -> 0+`` approaches it continuously.
+
+The operator is affine in one scalar parameter ``p`` (the eigenvalue of each problem):
+``A(p) = A0 + p A1``, where ``A1`` holds the inertia and aerodynamic terms of the two
+equilibrium rows (N' and T'):
+
+* natural modes: ``p = omega^2`` and A1 from the mass operator alone;
+* flutter at fixed reduced frequency k: ``p = omega^2 / (1 + i g)`` and A1 from mass plus
+  the aerodynamic mass operator ``A(k)`` (MODEL.md section 6);
+* divergence: ``p = q_n`` and A1 from the static aerodynamic rows.
+
+Everything is nondimensional inside: ``eta = y/l`` and ``Y = S Y~`` with
+``S = diag(l, 1, 1, 1/l | C_kk/l^2, C_kk/l, C_kk/l, C_kk)``, so that results do not
+depend on the units the wing was given in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .wing import Wing
+
+
+@dataclass(frozen=True)
+class Operator:
+    """``dY~/d eta = (A0 + p A1) Y~`` on eta in [0, 1] (MODEL.md section 5).
+
+    A0, A1 : (n, n) nondimensional matrices (A1 per unit of the physical parameter p)
+    n_disp : n/2, the number of displacements (4 WR, 3 FW)
+    scale : the diagonal S with Y = S Y~ [SI units of each entry]
+    observe : (4, n) map Y~ -> [h, theta, h_y, theta_y] in SI ([m, rad, -, rad/m])
+    derive : (6, n) map Y~ -> the derivative block X (see `derivative_map`) in SI
+    """
+
+    A0: np.ndarray
+    A1: np.ndarray
+    n_disp: int
+    scale: np.ndarray
+    observe: np.ndarray
+    derive: np.ndarray
+
+    def matrix(self, p: complex | np.ndarray) -> np.ndarray:
+        """A(p) for a scalar or an array of parameters (stacked on the leading axes)."""
+        p = np.asarray(p)
+        return self.A0 + p[..., None, None] * self.A1
+
+
+def derivative_map(wing: Wing) -> np.ndarray:
+    """The structural relations solved for the unknown derivatives (MODEL.md section 2/5).
+
+    Returns G (6, n) in SI with ``X = G Y`` where, for WR,
+    ``X = [h', theta', psi', phi', M_tau, M_w]`` and ``Y = [h, theta, psi, phi, N, T, M_b, B_w]``,
+    and for FW ``X = [h', theta', psi', phi, M_tau, M_w]``, ``Y = [h, theta, psi, N, T, M_b]``
+    (phi is algebraic in FW: its equation is ``M_tau + M_w = 0``).
+
+    Equations: ``gamma = psi + h' + e theta' = F00 N + F01 M_w``,
+    ``gamma_w = phi - theta' = F10 N + F11 M_w``, ``[M_b, M_tau, B_w] = Cb [psi', theta' + phi,
+    delta_1 phi']``, ``T = M_tau - M_w + e N``.
+    """
+    st = wing.stiffness
+    cb, f, e = st.bending, st.shear_compliance, st.offset
+    P = np.zeros((6, 6))
+    if st.restrained:
+        n = 8
+        Q = np.zeros((6, n))
+        ih, it, ip, ipf, iN, iT, iM, iB = range(8)
+        # unknowns: 0 h', 1 th', 2 psi', 3 phi', 4 Mtau, 5 Mw
+        P[0, [0, 1, 5]] = [1, e, -f[0, 1]]
+        Q[0, ip], Q[0, iN] = -1, f[0, 0]
+        P[1, [1, 5]] = [-1, -f[1, 1]]
+        Q[1, ipf], Q[1, iN] = -1, f[1, 0]
+        for row, force in ((2, iM), (3, None), (4, iB)):
+            r = row - 2
+            P[row, [2, 1, 3]] = [cb[r, 0], cb[r, 1], cb[r, 2]]
+            Q[row, ipf] = -cb[r, 1]
+            if force is not None:
+                Q[row, force] = 1
+        P[3, 4] = -1
+        P[5, [4, 5]] = [1, -1]
+        Q[5, iT], Q[5, iN] = 1, -e
+    else:
+        n = 6
+        Q = np.zeros((6, n))
+        ih, it, ip, iN, iT, iM = range(6)
+        # unknowns: 0 h', 1 th', 2 psi', 3 phi, 4 Mtau, 5 Mw
+        P[0, [0, 1, 5]] = [1, e, -f[0, 1]]
+        Q[0, ip], Q[0, iN] = -1, f[0, 0]
+        P[1, [1, 3, 5]] = [-1, 1, -f[1, 1]]
+        Q[1, iN] = f[1, 0]
+        P[2, [2, 1, 3]] = [cb[0, 0], cb[0, 1], cb[0, 1]]
+        Q[2, iM] = 1
+        P[3, [2, 1, 3, 4]] = [cb[1, 0], cb[1, 1], cb[1, 1], -1]
+        P[4, [4, 5]] = [1, 1]
+        P[5, [4, 5]] = [1, -1]
+        Q[5, iT], Q[5, iN] = 1, -e
+    return np.linalg.solve(P, Q)
+
+
+def state_scale(wing: Wing) -> np.ndarray:
+    """The diagonal S of ``Y = S Y~`` [SI units of each state entry]."""
+    l, ckk = wing.semispan, wing.stiffness.bending_stiffness
+    disp = [l, 1.0, 1.0, 1 / l] if wing.restrained else [l, 1.0, 1.0]
+    force = [ckk / l**2, ckk / l, ckk / l, ckk] if wing.restrained else [ckk / l**2, ckk / l, ckk / l]
+    return np.array(disp + force)
+
+
+def mass_rows(wing: Wing) -> np.ndarray:
+    """Inertia operator: ``[inertia force, inertia torque] = -omega^2 Ms @ [h, theta, h_y,
+    theta_y]`` with ``Ms = [[m, -S_alpha, 0, 0], [-S_alpha, I_alpha, 0, 0]]`` (MODEL.md 3)."""
+    s = wing.static_moment
+    return np.array([[wing.mass, -s, 0, 0], [-s, wing.pitch_inertia, 0, 0]], dtype=float)
+
+
+def build_operator(wing: Wing, load_rows: np.ndarray) -> Operator:
+    """Assemble ``A(p) = A0 + p A1`` (MODEL.md section 5).
+
+    ``load_rows`` (2, 4) is the operator multiplying p in the equilibrium rows:
+    ``N' = -p (load_rows[0] @ w)``, ``T' = -p (load_rows[1] @ w)`` with
+    ``w = [h, theta, h_y, theta_y]``; e.g. `mass_rows` (+ `aero.harmonic_load_rows`) for
+    dynamics, `aero.static_load_rows` for divergence.
+    """
+    G = derivative_map(wing)
+    n = G.shape[1]
+    nd = n // 2
+    A0 = np.zeros((n, n))
+    # displacement rows: h', theta', psi' (and phi' for WR) from the structural relations
+    A0[:nd] = G[:nd]
+    # equilibrium: M_b' = N; B_w' = M_tau + M_w (WR); N', T' carry only p-terms
+    A0[nd + 2, nd] = 1.0
+    if wing.restrained:
+        A0[nd + 3] = G[4] + G[5]
+    observe = np.zeros((4, n))
+    observe[0, 0], observe[1, 1] = 1.0, 1.0
+    observe[2], observe[3] = G[0], G[1]
+    A1 = np.zeros((n, n), dtype=np.result_type(load_rows, float))
+    A1[nd : nd + 2] = -load_rows @ observe
+    S = state_scale(wing)
+    l = wing.semispan
+    # nondimensionalise: dY~/d eta = l S^-1 A S Y~
+    to_nd = lambda A: l * (A * S[None, :]) / S[:, None]  # noqa: E731
+    return Operator(
+        A0=to_nd(A0),
+        A1=to_nd(A1),
+        n_disp=nd,
+        scale=S,
+        observe=observe * S[None, :],
+        derive=G * S[None, :],
+    )
