@@ -36,6 +36,11 @@ def _logdet(M: np.ndarray) -> np.ndarray:
 
 
 def _eig_path(A: np.ndarray, nd: int):
+    with np.errstate(all="ignore"):  # a defective A gives inf - inf here: Schur takes over
+        return _eig_path_unchecked(A, nd)
+
+
+def _eig_path_unchecked(A: np.ndarray, nd: int):
     w, V = np.linalg.eig(A)
     grow = w.real > 0
     root = np.where(grow, np.exp(-w), 1.0)  # |.| <= 1
@@ -59,7 +64,7 @@ def _schur_blocks(A: np.ndarray):
         Z = Z @ Zb
         T = Z.conj().T @ A @ Z
     ev = np.diag(T).real
-    n2 = n1 + int(np.sum((ev[n1:] >= -SPLIT)))
+    n2 = n1 + int(np.sum(ev[n1:] >= -SPLIT))
     T = np.triu(T)
     W = Z.copy()
     # decouple block 1 from blocks 2+3, then block 2 from block 3 (Sylvester equations)

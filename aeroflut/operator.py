@@ -113,8 +113,9 @@ def derivative_map(wing: Wing) -> np.ndarray:
 def state_scale(wing: Wing) -> np.ndarray:
     """The diagonal S of ``Y = S Y~`` [SI units of each state entry]."""
     l, ckk = wing.semispan, wing.stiffness.bending_stiffness
-    disp = [l, 1.0, 1.0, 1 / l] if wing.restrained else [l, 1.0, 1.0]
-    force = [ckk / l**2, ckk / l, ckk / l, ckk] if wing.restrained else [ckk / l**2, ckk / l, ckk / l]
+    disp, force = [l, 1.0, 1.0], [ckk / l**2, ckk / l, ckk / l]
+    if wing.restrained:  # phi [rad/m] and B_w [N m^2]
+        disp, force = disp + [1 / l], force + [ckk]
     return np.array(disp + force)
 
 

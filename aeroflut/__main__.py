@@ -1,0 +1,5 @@
+"""``python -m aeroflut`` is the ``aeroflut`` command."""
+
+from .cli import main
+
+main()

@@ -1,0 +1,335 @@
+"""Wing configuration files: YAML in SI units, validated once, turned into a `Wing`.
+
+Every key, its unit and what is allowed (the contract of the YAML file)::
+
+    name: text                       # optional, defaults to the file name
+    geometry:
+      semispan: l        [m]   > 0, along the reference axis
+      chord: c           [m]   > 0, normal to the reference axis
+      sweep: Lambda      [deg] in (-90, 90), positive aft
+      elastic_axis: a    [-]   in (-1, 1), x0/b, semichords aft of midchord
+    structure:
+      warping: free | restrained
+      beam:                          # exactly one of beam / laminate
+        EI: [N m^2] > 0;  GJ: [N m^2] > 0;  EGamma: [N m^4] > 0 or null (EI c^2/12)
+      shear:                         # optional (beam only); absent or R: 0 = rigid in shear
+        R: E/G' [-] >= 0;  thickness_ratio: H* = H/b [-] > 0;  poisson: nu [-] in (-1, 0.5];
+        kappa2: K^2 [-] > 0
+      laminate:
+        shear_correction: K^2 [-] > 0 (default 1)
+        materials: {NAME: {E1, E2, G12 [Pa], nu12 [-], G13, G23 [Pa], density [kg/m^3]}
+                    or {E [Pa], nu [-], R [-], density [kg/m^3]} (transversely isotropic)}
+        plies: [{material: NAME, angle: [deg] from the span axis toward the leading
+                 edge, thickness: [m]}, ...]      # bottom to top
+    inertia:                         # required with beam; overrides the plies' values
+      mass: m [kg/m] > 0;  cg_offset: x_alpha [-] (semichords aft of the elastic axis);
+      pitch_inertia: I_alpha [kg m] > m (x_alpha b)^2, about the elastic axis
+    flow:
+      density: rho [kg/m^3] > 0
+    analysis:                        # optional; see aeroflut.wing.Analysis
+      n_modes [-] >= 1; k_min, k_max [-] > 0; speed_max [m/s] > 0 or null;
+      steps_per_decade [-] >= 2; lambda_div_max [-] > 0
+
+Unknown keys are errors. All checks raise `ConfigError(key, value, allowed)`.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import re
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import yaml
+
+from . import laminate as clt
+from .errors import ConfigError
+from .keys import set_key
+from .section import SectionStiffness, beam_section, matrix_section
+from .wing import Analysis, Wing
+
+_SECTIONS = {"name", "geometry", "structure", "inertia", "flow", "analysis"}
+
+
+class _Loader(yaml.SafeLoader):
+    """YAML 1.1 reads ``9.77e6`` as text; engineers write it as a number, so it is one."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+    |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+    |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    |[-+]?\.(?:inf|Inf|INF)
+    |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."),
+)
+
+
+def yaml_value(text: str) -> Any:
+    """Parse YAML text with aeroflut's number rules (``1e6`` is a float)."""
+    return yaml.load(text, Loader=_Loader)  # noqa: S506 - a SafeLoader subclass
+
+
+def _table(d: Any, path: str, allowed: set[str], required: set[str] = frozenset()) -> dict:
+    if not isinstance(d, dict):
+        raise ConfigError(path, d, "must be a mapping of keys")
+    for key in d:
+        if key not in allowed:
+            raise ConfigError(f"{path}.{key}" if path else str(key), d[key],
+                              f"unknown key; allowed: {', '.join(sorted(allowed))}")
+    for key in sorted(required):
+        if key not in d:
+            raise ConfigError(f"{path}.{key}" if path else key, None, "missing required key")
+    return d
+
+
+def _number(d: dict, key: str, path: str, *, lo=None, hi=None, lo_open=True, hi_open=True,
+            default: Any = ..., unit: str = "", null_ok: bool = False) -> float | None:
+    full = f"{path}.{key}"
+    if key not in d:
+        if default is ...:
+            raise ConfigError(full, None, f"missing required key ({unit or 'number'})")
+        return default
+    v = d[key]
+    if v is None and null_ok:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(full, v, f"must be a number{f' [{unit}]' if unit else ''}")
+    v = float(v)
+    if not math.isfinite(v):
+        raise ConfigError(full, v, "must be a finite number")
+    bad_lo = lo is not None and (v <= lo if lo_open else v < lo)
+    bad_hi = hi is not None and (v >= hi if hi_open else v > hi)
+    if bad_lo or bad_hi:
+        left = "(" if lo_open else "["
+        right = ")" if hi_open else "]"
+        lo_s = "-inf" if lo is None else f"{lo:g}"
+        hi_s = "inf" if hi is None else f"{hi:g}"
+        rng = f"{left}{lo_s}, {hi_s}{right}"
+        raise ConfigError(full, v, f"must be in {rng}{f' {unit}' if unit else ''}")
+    return v
+
+
+def _choice(d: dict, key: str, path: str, choices: tuple[str, ...], default=...) -> str:
+    full = f"{path}.{key}"
+    if key not in d:
+        if default is ...:
+            raise ConfigError(full, None, f"missing required key; one of {', '.join(choices)}")
+        return default
+    v = d[key]
+    if v not in choices:
+        raise ConfigError(full, v, f"must be one of {', '.join(choices)}")
+    return v
+
+
+def _integer(d: dict, key: str, path: str, lo: int, default: int) -> int:
+    v = d.get(key, default)
+    if isinstance(v, bool) or not isinstance(v, int) or v < lo:
+        raise ConfigError(f"{path}.{key}", v, f"must be an integer >= {lo}")
+    return v
+
+
+def _laminate(d: dict, path: str) -> clt.Laminate:
+    _table(d, path, {"shear_correction", "materials", "plies"}, {"materials", "plies"})
+    k2 = _number(d, "shear_correction", path, lo=0, default=1.0)
+    mats = _table(d["materials"], f"{path}.materials", set(d["materials"] or {}))
+    if not mats:
+        raise ConfigError(f"{path}.materials", mats, "must name at least one material")
+    materials: dict[str, clt.Material] = {}
+    for name, spec in mats.items():
+        mp = f"{path}.materials.{name}"
+        if isinstance(spec, dict) and "E" in spec:
+            _table(spec, mp, {"E", "nu", "R", "density"}, {"E", "nu", "R", "density"})
+            materials[name] = clt.Material.transversely_isotropic(
+                _number(spec, "E", mp, lo=0, unit="Pa"),
+                _number(spec, "nu", mp, lo=-1, hi=0.5, hi_open=False),
+                _number(spec, "R", mp, lo=0),
+                _number(spec, "density", mp, lo=0, unit="kg/m^3"))
+        else:
+            keys = {"E1", "E2", "G12", "nu12", "G13", "G23", "density"}
+            _table(spec, mp, keys, keys)
+            vals = {k: _number(spec, k, mp, lo=None if k == "nu12" else 0) for k in keys}
+            materials[name] = clt.Material(**vals)
+    plies = d["plies"]
+    if not isinstance(plies, list) or not plies:
+        raise ConfigError(f"{path}.plies", plies, "must be a non-empty list of plies")
+    out = []
+    for i, ply in enumerate(plies):
+        pp = f"{path}.plies.{i}"
+        _table(ply, pp, {"material", "angle", "thickness"}, {"material", "angle", "thickness"})
+        if ply["material"] not in materials:
+            raise ConfigError(f"{pp}.material", ply["material"],
+                              f"must be one of {', '.join(materials)}")
+        angle = _number(ply, "angle", pp, lo=-90, hi=90, lo_open=False, hi_open=False,
+                        unit="deg")
+        out.append(clt.Ply(materials[ply["material"]], math.radians(angle),
+                           _number(ply, "thickness", pp, lo=0, unit="m")))
+    return clt.Laminate(tuple(out), shear_correction=k2)
+
+
+def _structure(d: dict, chord: float, semispan: float, x0: float):
+    p = "structure"
+    _table(d, p, {"warping", "beam", "shear", "laminate"}, {"warping"})
+    restrained = _choice(d, "warping", p, ("free", "restrained")) == "restrained"
+    if ("beam" in d) == ("laminate" in d):
+        raise ConfigError(p, sorted(k for k in d if k in ("beam", "laminate")),
+                          "give exactly one of structure.beam or structure.laminate")
+    if "laminate" in d:
+        if "shear" in d:
+            raise ConfigError(f"{p}.shear", d["shear"],
+                              "not used with a laminate (shear comes from G13, G23)")
+        lam = _laminate(d["laminate"], f"{p}.laminate")
+        C5 = clt.condense_axial(clt.section_stiffness_matrix(lam, chord))
+        A, B, D = clt.abd(lam)
+        st = matrix_section(C5, offset=x0, restrained=restrained, A=A, B=B, D=D)
+        return st, lam
+    bp = f"{p}.beam"
+    beam = _table(d["beam"], bp, {"EI", "GJ", "EGamma"}, {"EI", "GJ"})
+    EI = _number(beam, "EI", bp, lo=0, unit="N m^2")
+    GJ = _number(beam, "GJ", bp, lo=0, unit="N m^2")
+    eg = _number(beam, "EGamma", bp, lo=0, default=None, null_ok=True, unit="N m^4")
+    shear = {"R": 0.0, "thickness_ratio": 0.2, "poisson": 0.3, "kappa2": 1.0}
+    if d.get("shear") is not None:
+        sp = f"{p}.shear"
+        s = _table(d["shear"], sp, set(shear))
+        shear = {
+            "R": _number(s, "R", sp, lo=0, lo_open=False, default=0.0),
+            "thickness_ratio": _number(s, "thickness_ratio", sp, lo=0, default=0.2),
+            "poisson": _number(s, "poisson", sp, lo=-1, hi=0.5, hi_open=False, default=0.3),
+            "kappa2": _number(s, "kappa2", sp, lo=0, default=1.0),
+        }
+    st = beam_section(EI, GJ, chord, semispan, EGamma=eg, restrained=restrained, **shear)
+    return st, None
+
+
+def wing_from_dict(raw: dict, *, name: str = "wing") -> Wing:
+    """Validate a configuration mapping and build the `Wing` (all SI, angles in rad)."""
+    raw = copy.deepcopy(raw)
+    _table(raw, "", _SECTIONS, {"geometry", "structure", "flow"})
+    g = _table(raw["geometry"], "geometry", {"semispan", "chord", "sweep", "elastic_axis"},
+               {"semispan", "chord", "sweep", "elastic_axis"})
+    semispan = _number(g, "semispan", "geometry", lo=0, unit="m")
+    chord = _number(g, "chord", "geometry", lo=0, unit="m")
+    sweep = _number(g, "sweep", "geometry", lo=-90, hi=90, unit="deg")
+    a = _number(g, "elastic_axis", "geometry", lo=-1, hi=1)
+    b = chord / 2
+    stiffness, lam = _structure(raw["structure"], chord, semispan, a * b)
+    inertia = _table(raw.get("inertia", {}) or {}, "inertia",
+                     {"mass", "cg_offset", "pitch_inertia"},
+                     set() if lam is not None else {"mass", "cg_offset", "pitch_inertia"})
+    if lam is not None:
+        m0, s0, i0 = clt.mass_properties(lam, chord, a * b)
+        defaults = {"mass": m0, "cg_offset": s0 / (m0 * b), "pitch_inertia": i0}
+    else:
+        defaults = {}
+    mass = _number(inertia, "mass", "inertia", lo=0, unit="kg/m",
+                   default=defaults.get("mass", ...))
+    x_alpha = _number(inertia, "cg_offset", "inertia", default=defaults.get("cg_offset", ...))
+    i_alpha = _number(inertia, "pitch_inertia", "inertia", lo=0, unit="kg m",
+                      default=defaults.get("pitch_inertia", ...))
+    s_alpha = mass * x_alpha * b
+    if i_alpha <= s_alpha**2 / mass:
+        raise ConfigError("inertia.pitch_inertia", i_alpha,
+                          f"must exceed m (x_alpha b)^2 = {s_alpha**2 / mass:g} kg m "
+                          "(positive definite section mass)")
+    flow = _table(raw["flow"], "flow", {"density"}, {"density"})
+    density = _number(flow, "density", "flow", lo=0, unit="kg/m^3")
+    analysis = _analysis(raw.get("analysis") or {})
+    nm = raw.get("name", name)
+    if not isinstance(nm, str):
+        raise ConfigError("name", nm, "must be text")
+    return Wing(semispan=semispan, chord=chord, sweep=math.radians(sweep), elastic_axis=a,
+                stiffness=stiffness, mass=mass, cg_offset=x_alpha, pitch_inertia=i_alpha,
+                density=density, name=nm, analysis=analysis, config=raw)
+
+
+def _analysis(d: dict) -> Analysis:
+    p = "analysis"
+    fields = Analysis.__dataclass_fields__
+    _table(d, p, set(fields))
+    base = Analysis()
+    k_min = _number(d, "k_min", p, lo=0, default=base.k_min)
+    k_max = _number(d, "k_max", p, lo=k_min, default=base.k_max)
+    return Analysis(
+        n_modes=_integer(d, "n_modes", p, 1, base.n_modes),
+        k_min=k_min,
+        k_max=k_max,
+        speed_max=_number(d, "speed_max", p, lo=0, default=None, null_ok=True, unit="m/s"),
+        steps_per_decade=_integer(d, "steps_per_decade", p, 2, base.steps_per_decade),
+        lambda_div_max=_number(d, "lambda_div_max", p, lo=0, default=base.lambda_div_max),
+    )
+
+
+def read_yaml(path: str | Path) -> dict:
+    """The raw mapping of a YAML file; ConfigError if missing or not YAML."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise ConfigError("config", str(path), f"cannot read file ({exc.strerror})") from None
+    try:
+        raw = yaml_value(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}" if mark is not None else ""
+        raise ConfigError("config", str(path), f"is not valid YAML{where}") from None
+    if not isinstance(raw, dict):
+        raise ConfigError("config", str(path), "must be a YAML mapping of sections")
+    return raw
+
+
+def parse_override(item: str) -> tuple[str, Any]:
+    """``"structure.shear.R=50"`` -> ("structure.shear.R", 50.0); the value is read as YAML."""
+    if "=" not in item:
+        raise ConfigError("--set", item, "must be KEY=VALUE, e.g. geometry.sweep=-30")
+    key, text = item.split("=", 1)
+    try:
+        value = yaml_value(text)
+    except yaml.YAMLError:
+        value = text
+    return key.strip(), value
+
+
+def load_config(path: str | Path, overrides: dict[str, Any] | list[str] | None = None) -> Wing:
+    """Read, override and validate a wing configuration file (YAML, SI units).
+
+    overrides : {dotted key: value} or ["key=value", ...] applied before validation.
+    """
+    raw = read_yaml(path)
+    items = overrides.items() if isinstance(overrides, dict) else map(parse_override,
+                                                                     overrides or [])
+    for key, value in items:
+        set_key(raw, key, value)
+    return wing_from_dict(raw, name=Path(path).stem)
+
+
+def describe_section(wing: Wing) -> dict[str, Any]:
+    """Derived section properties for `aeroflut check` (SI units)."""
+    st: SectionStiffness = wing.stiffness
+    out: dict[str, Any] = {
+        "name": wing.name,
+        "omega_h": wing.omega_h,
+        "aspect_ratio": wing.aspect_ratio,
+        "warping": "restrained" if st.restrained else "free",
+        "C": st.matrix().tolist(),
+        "strains": ["kappa", "tau", "kappa_w", "gamma", "gamma_w"],
+        "GJ_eff": st.GJ_eff,
+        "shear_offset_e": st.offset,
+        "mass": wing.mass,
+        "static_moment": wing.static_moment,
+        "pitch_inertia": wing.pitch_inertia,
+    }
+    if "E1" in st.extras:
+        out["E1"], out["E2"] = st.extras["E1"], st.extras["E2"]
+    else:
+        ckk = st.bending_stiffness
+        cgg, cww = st.shear_stiffness
+        out["E1"] = float(ckk / (wing.semispan**2 * cgg))
+        out["E2"] = float(st.twist_stiffness / cww)
+    for key in ("A", "B", "D"):
+        if key in st.extras:
+            out[key] = np.asarray(st.extras[key]).tolist()
+    return out

@@ -1,0 +1,115 @@
+"""Divergence: the smallest positive root of the static determinant (MODEL.md section 6).
+
+At omega = 0 the loads are the static strip loads (lift-curve slope 2 pi, MODEL.md 4),
+``A(q_n) = A0 + q_n A1`` is real, and so is ``det D(q_n)``. The search scans
+``lambda_div = Qn^(1/2) / cos(Lambda)`` upward and refines the first sign change with
+Brent's method. A wing whose determinant keeps its sign up to ``lambda_div_max`` (typically
+back-swept) is free of divergence in that range: a status, not an error.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .aero import static_load_rows
+from .determinant import Determinant
+from .operator import Operator, build_operator
+from .roots import bracketed_real_root, real_value
+from .wing import Wing
+
+
+@dataclass(frozen=True)
+class DivergenceResult:
+    """Result of `divergence` (None fields when the wing does not diverge in the range).
+
+    speed : free-stream divergence speed [m/s]
+    dynamic_pressure : free-stream q = rho V^2 / 2 [Pa]
+    normal_dynamic_pressure : q_n = q cos^2(Lambda) [Pa]
+    Qn : q_n c l^3 / C_kk [-];  lambda_div : Qn^(1/2) / cos(Lambda) [-]
+    n_det : determinant evaluations [-]
+    """
+
+    speed: float | None
+    dynamic_pressure: float | None
+    normal_dynamic_pressure: float | None
+    Qn: float | None
+    lambda_div: float | None
+    n_det: int
+    lambda_div_max: float
+    message: str = ""
+
+    @property
+    def status(self) -> str:
+        return "ok" if self.speed is not None else "no_divergence"
+
+    def to_dict(self) -> dict:
+        if self.speed is None:
+            return {"divergence": None, "message": self.message, "n_det": self.n_det}
+        return {
+            "divergence": {
+                "speed": self.speed,
+                "dynamic_pressure": self.dynamic_pressure,
+                "normal_dynamic_pressure": self.normal_dynamic_pressure,
+                "Qn": self.Qn,
+                "lambda_div": self.lambda_div,
+            },
+            "n_det": self.n_det,
+            "message": self.message,
+        }
+
+
+def static_operator(wing: Wing) -> Operator:
+    """``A(q_n)`` of the static aeroelastic problem (MODEL.md sections 4 and 6)."""
+    return build_operator(wing, static_load_rows(wing.semichord, wing.elastic_axis, wing.sweep))
+
+
+def _qn_from_lambda(wing: Wing, lam: np.ndarray) -> np.ndarray:
+    ckk = wing.stiffness.bending_stiffness
+    return (lam * np.cos(wing.sweep)) ** 2 * ckk / (wing.chord * wing.semispan**3)
+
+
+def divergence(wing: Wing, *, lambda_div_max: float | None = None) -> DivergenceResult:
+    """Divergence dynamic pressure and speed of the wing (MODEL.md section 6).
+
+    lambda_div_max : search limit on Qn^(1/2)/cos(Lambda) [-] (default from wing.analysis)
+    """
+    lam_max = wing.analysis.lambda_div_max if lambda_div_max is None else lambda_div_max
+    det = Determinant(static_operator(wing))
+    lam = [1e-3]
+    while lam[-1] < lam_max:
+        lam.append(min(lam[-1] + max(0.02, 0.04 * lam[-1]), lam_max))
+    lam = np.array(lam)
+    # scan in blocks so that a low divergence costs few evaluations
+    root = None
+    l_prev = None
+    for start in range(0, len(lam), 32):
+        block = lam[max(start - 1, 0): start + 32]
+        L = det(_qn_from_lambda(wing, block if l_prev is None else block[1:]))
+        if l_prev is not None:
+            L = np.concatenate([[l_prev], L])
+        ref = np.maximum(L[:-1].real, L[1:].real)
+        s = real_value(L[:-1], ref) * real_value(L[1:], ref)
+        hits = np.flatnonzero(s <= 0)
+        if hits.size:
+            i = hits[0]
+            logf = lambda x: complex(det(_qn_from_lambda(wing, x)))  # noqa: E731
+            root = bracketed_real_root(logf, block[i], block[i + 1])
+            break
+        l_prev = L[-1]
+    if root is None:
+        return DivergenceResult(None, None, None, None, None, det.n_det, lam_max,
+                                message=f"no divergence for lambda_div <= {lam_max:g}")
+    qn = float(_qn_from_lambda(wing, root))
+    cosl = np.cos(wing.sweep)
+    q = qn / cosl**2
+    return DivergenceResult(
+        speed=float(np.sqrt(2 * q / wing.density)),
+        dynamic_pressure=q,
+        normal_dynamic_pressure=qn,
+        Qn=qn * wing.chord * wing.semispan**3 / wing.stiffness.bending_stiffness,
+        lambda_div=float(root),
+        n_det=det.n_det,
+        lambda_div_max=lam_max,
+    )

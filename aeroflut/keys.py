@@ -1,0 +1,118 @@
+"""Dotted keys into a nested config: ``geometry.sweep``, ``structure.laminate.plies.0.angle``.
+
+Shared by ``--set KEY=VALUE`` overrides (config) and parametric sweeps (sweep).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from .errors import ConfigError
+
+_MISSING = object()
+
+
+def _segments(key: str) -> list[str]:
+    if not isinstance(key, str) or not key:
+        raise ConfigError("key", key, "a dotted key like geometry.sweep is expected")
+    parts = key.split(".")
+    if any(not p.strip() or p != p.strip() for p in parts):
+        raise ConfigError(
+            key,
+            key,
+            "a dotted key has non-empty segments without blanks, "
+            "like structure.laminate.plies.0.angle",
+        )
+    return parts
+
+
+def _list_index(key: str, seq: list, seg: str) -> int:
+    if not seg.isdigit():
+        raise ConfigError(
+            key, seg, f"indexes a list of {len(seq)} items: a non-negative integer is expected"
+        )
+    i = int(seg)
+    if i >= len(seq):
+        raise ConfigError(key, i, f"list index out of range (the list has {len(seq)} items)")
+    return i
+
+
+def _dict_key(d: dict, seg: str) -> Any:
+    """The existing dict key a segment names (``"0"`` also finds an int key 0)."""
+    if seg in d:
+        return seg
+    if seg.isdigit() and int(seg) in d:
+        return int(seg)
+    return seg
+
+
+def get_key(config: Mapping[str, Any], key: str, default: Any = _MISSING) -> Any:
+    """The value at dotted ``key`` (list items by index), or ``default`` if absent.
+
+    Shortcuts are not resolved here (see :func:`resolve_key`).
+
+    Raises:
+        ConfigError: if the key is absent and no default is given, if a list index is
+            not an integer or out of range, or if the path runs through a scalar.
+    """
+    node: Any = config
+    segs = _segments(key)
+    for depth, seg in enumerate(segs):
+        if isinstance(node, Mapping):
+            k = _dict_key(node, seg) if isinstance(node, dict) else seg
+            if k not in node:
+                if default is not _MISSING:
+                    return default
+                raise ConfigError(
+                    key, None, f"not found ('{'.'.join(segs[: depth + 1])}' is missing)"
+                )
+            node = node[k]
+        elif isinstance(node, list):
+            node = node[_list_index(key, node, seg)]
+        else:
+            if default is not _MISSING and node is None:
+                return default
+            raise ConfigError(
+                key,
+                node,
+                f"'{'.'.join(segs[:depth])}' is a {type(node).__name__}, not a mapping or list",
+            )
+    return node
+
+
+def set_key(config: dict, key: str, value: Any) -> None:
+    """Set dotted ``key`` of ``config`` in place, creating missing intermediate dicts.
+
+    An intermediate ``None`` (an empty YAML section) is replaced by a dict.  List items
+    are addressed by index and must exist.  Shortcuts are not resolved here.
+
+    Raises:
+        ConfigError: on a bad or out-of-range list index, or a path through a scalar.
+    """
+    segs = _segments(key)
+    node: Any = config
+    for depth, seg in enumerate(segs):
+        last = depth == len(segs) - 1
+        if isinstance(node, dict):
+            k = _dict_key(node, seg)
+            if last:
+                node[k] = value
+                return
+            if node.get(k) is None:
+                node[k] = {}
+            node = node[k]
+        elif isinstance(node, list):
+            i = _list_index(key, node, seg)
+            if last:
+                node[i] = value
+                return
+            if node[i] is None:
+                node[i] = {}
+            node = node[i]
+        else:
+            raise ConfigError(
+                key,
+                node,
+                f"'{'.'.join(segs[:depth])}' is a {type(node).__name__}, not a mapping or list",
+            )

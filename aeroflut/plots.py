@@ -1,0 +1,108 @@
+"""Figures and tables of one wing's results: V-g-f plots, mode shapes (no physics here)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .flutter import FlutterResult, flutter_mode_shape
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def vg_table(result: FlutterResult) -> pd.DataFrame:
+    """The tracked branches as one long table, units in the column names."""
+    frames = [
+        pd.DataFrame({
+            "mode": br.mode,
+            "k [-]": br.k,
+            "speed [m/s]": br.speed,
+            "frequency [rad/s]": br.frequency,
+            "frequency [Hz]": br.frequency / (2 * np.pi),
+            "damping g [-]": br.damping,
+        })
+        for br in result.branches
+    ]
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def write_vg_csv(result: FlutterResult, path: str | Path) -> None:
+    """Write the V-g-f data of every tracked branch to CSV."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    vg_table(result).to_csv(path, index=False, float_format="%.10g")
+
+
+def plot_vg(result: FlutterResult, path: str | Path, *, title: str | None = None) -> None:
+    """V-g and V-f diagrams of the tracked branches with every crossing marked."""
+    plt = _pyplot()
+    fig, (ax_g, ax_f) = plt.subplots(2, 1, figsize=(7.5, 7.5), sharex=True)
+    vmax = None
+    if result.flutter is not None:
+        vmax = 2.0 * result.flutter.speed
+    for br in result.branches:
+        if br.speed.size == 0:
+            continue
+        sel = np.ones_like(br.speed, bool) if vmax is None else br.speed <= vmax
+        line, = ax_g.plot(br.speed[sel], br.damping[sel], lw=1.4, label=f"mode {br.mode + 1}")
+        ax_f.plot(br.speed[sel], br.frequency[sel] / (2 * np.pi), lw=1.4, color=line.get_color())
+    for c in result.crossings:
+        if vmax is not None and c.speed > vmax:
+            continue
+        crit = c is result.flutter
+        ax_g.plot(c.speed, 0, "o" if crit else "x", color="k", ms=8 if crit else 6)
+        ax_f.plot(c.speed, c.frequency_hz, "o" if crit else "x", color="k", ms=8 if crit else 6)
+    if result.flutter is not None:
+        f = result.flutter
+        ax_g.annotate(f"V_F = {f.speed:.2f} m/s\nω_F = {f.frequency:.2f} rad/s",
+                      (f.speed, 0), xytext=(10, 25), textcoords="offset points", fontsize=9)
+    ax_g.axhline(0, color="0.5", lw=0.8)
+    ax_g.set_ylabel("required damping g [-]")
+    ax_f.set_ylabel("frequency f [Hz]")
+    ax_f.set_xlabel("free-stream speed V [m/s]")
+    ax_g.set_ylim(-0.5, 0.5)
+    ax_g.legend(loc="lower left", fontsize=8, ncol=3)
+    ax_g.grid(alpha=0.3)
+    ax_f.grid(alpha=0.3)
+    name = result.wing.name if result.wing is not None else ""
+    fig.suptitle(title or f"V-g-f diagram, {name} (exact strip theory)")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+def plot_flutter_mode(result: FlutterResult, path: str | Path) -> None:
+    """|h|, |theta| and their phase along the span for the critical flutter mode."""
+    if result.flutter is None or result.wing is None:
+        raise ValueError("no flutter point to draw")
+    wing = result.wing
+    shape = flutter_mode_shape(wing, result.flutter)
+    plt = _pyplot()
+    fig, (ax_a, ax_p) = plt.subplots(2, 1, figsize=(7, 6), sharex=True)
+    eta = shape["eta"]
+    ax_a.plot(eta, np.abs(shape["h"]), label="|h| / ref")
+    ax_a.plot(eta, np.abs(shape["theta"]) * wing.semichord, label="|θ| b / ref")
+    ax_p.plot(eta, np.degrees(np.angle(shape["h"])), label="phase of h")
+    ax_p.plot(eta, np.degrees(np.angle(shape["theta"])), label="phase of θ")
+    ax_a.set_ylabel("amplitude [-]")
+    ax_p.set_ylabel("phase [deg]")
+    ax_p.set_xlabel("span station η = y/l [-]")
+    for ax in (ax_a, ax_p):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    f = result.flutter
+    fig.suptitle(f"Flutter mode, {wing.name}: V_F = {f.speed:.2f} m/s, "
+                 f"ω_F = {f.frequency:.2f} rad/s")
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

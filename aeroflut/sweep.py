@@ -1,0 +1,755 @@
+"""Generic, physics-free parametric sweeps over a nested wing config.
+
+A wing config is a nested ``dict`` (as loaded from YAML).  A sweep varies some of its
+entries over a Cartesian grid, evaluates every grid point with an injected ``evaluate``
+callable and writes one CSV row per point.
+
+Keys
+    Dotted keys address the config: ``geometry.sweep``, ``structure.shear.R``, and list
+    items by index: ``structure.laminate.plies.0.angle``.  :data:`SHORTCUTS` name the
+    common ones (``sweep``, ``R``, ...).  ``AR`` is special: it sets
+    ``geometry.semispan = AR * geometry.chord / 2`` and keeps the chord.
+    A *tie* sets several keys to the same value.  It is written as a tuple/list of keys,
+    as keys joined by ``+`` (``plies.0.angle+plies.1.angle``) or with a brace group in
+    one segment (``structure.laminate.plies.{0,1,4,5}.angle``).
+
+Grid order
+    :func:`grid` is the Cartesian product in the order of the parameters as given, the
+    **first parameter varying slowest** (like nested ``for`` loops, the last one
+    innermost; ``itertools.product`` order).  A point's index in that order is its
+    ``point`` number in the CSV.
+
+CSV format
+    UTF-8, comma separated, ``\\n`` line ends, one header line.  Columns: ``point``, one
+    column per swept parameter (named as the user gave it), then the outputs (see
+    :func:`run_sweep`).  Floats are written with :func:`repr` (shortest exact
+    round-trip: the text gives back the very same double), ints as ints, ``None`` and
+    missing values as empty cells, strings on one line.  The finished file is sorted by
+    ``point``, so its bytes do not depend on ``jobs`` nor on being resumed.
+
+Executors
+    An executor is a function ``(evaluate, tasks, jobs) -> iterator of (index, result)``
+    yielding results as they complete, in any order; ``tasks`` is a sequence of
+    ``(index, config)``.  It must call :func:`evaluate_point` so that an exception in
+    ``evaluate`` becomes an error result.  :data:`EXECUTORS` maps the names accepted by
+    :func:`run_sweep` to executors (``"serial"``, ``"process"``); more (e.g. Dask) can be
+    registered there.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import itertools
+import math
+import multiprocessing
+import os
+import pickle
+import re
+import signal
+import sys
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from copy import deepcopy
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from aeroflut.errors import ConfigError
+from aeroflut.keys import _MISSING, _segments, get_key, set_key
+
+if TYPE_CHECKING:
+    import pandas
+
+__all__ = [
+    "EXECUTORS",
+    "SHORTCUTS",
+    "apply_point",
+    "evaluate_point",
+    "format_value",
+    "get_key",
+    "grid",
+    "param_name",
+    "parse_values",
+    "process_executor",
+    "resolve_key",
+    "run_sweep",
+    "serial_executor",
+    "set_key",
+]
+
+#: Short parameter names and the dotted keys they stand for (``AR`` is handled apart).
+SHORTCUTS: dict[str, str] = {
+    "R": "structure.shear.R",
+    "sweep": "geometry.sweep",
+    "x0": "geometry.elastic_axis",
+    "warping": "structure.warping",
+    "density": "flow.density",
+}
+
+#: The aspect-ratio pseudo key: sets ``geometry.semispan = AR * geometry.chord / 2``.
+AR = "AR"
+_CHORD = "geometry.chord"
+_SEMISPAN = "geometry.semispan"
+
+#: Start method of the process pool.  "spawn" behaves the same on every platform and does
+#: not fork a parent that already runs threads (tqdm's monitor, BLAS pools).
+MP_START_METHOD = "spawn"
+
+Evaluate = Callable[[dict], Mapping[str, Any]]
+Task = tuple[int, dict]
+Executor = Callable[[Evaluate, Sequence[Task], int], Iterator[tuple[int, dict]]]
+
+
+# ---------------------------------------------------------------------------------------
+# SPEC parsing
+# ---------------------------------------------------------------------------------------
+
+_NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
+_WORD = re.compile(r"[A-Za-z_][A-Za-z0-9_.\-]*")
+_COUNT = re.compile(r"\+?\d+")
+_SPEC_FORMS = (
+    "expected start:stop:count (inclusive, count an integer >= 1, e.g. 0:100:3), "
+    "a comma list (0,50,100 or free,restrained) or a single number or word"
+)
+
+
+def _token(text: str, spec: Any, name: str) -> float | str:
+    """One list item or single value: a float if it looks like a number, else a word."""
+    text = text.strip()
+    if _NUMBER.fullmatch(text):
+        return float(text)
+    if _WORD.fullmatch(text):
+        return text
+    raise ConfigError(name, spec, _SPEC_FORMS)
+
+
+def parse_values(spec: str | float | Sequence[Any], name: str = "") -> list[Any]:
+    """Parse a SPEC into the list of values a parameter takes.
+
+    Forms (whitespace around items is ignored):
+
+    * ``"start:stop:count"``: ``count`` evenly spaced floats from ``start`` to ``stop``
+      inclusive (``count`` an integer >= 1; ``count = 1`` gives ``[start]``).
+      Values are ``start + (stop - start) * i / (count - 1)``, so ``0:1:11`` gives the
+      exact decimals 0.0, 0.1, ..., 1.0.
+    * ``"a,b,c"``: a comma list; numbers become floats (``"50"`` too), words stay strings.
+    * ``"x"``: a single number (float) or word (str).
+
+    A number (or a list of numbers/words, as YAML may give) is accepted as well.
+    ``name`` only serves the error message.
+
+    >>> parse_values("0:100:3")
+    [0.0, 50.0, 100.0]
+    >>> parse_values("free, restrained")
+    ['free', 'restrained']
+
+    Raises:
+        ConfigError: naming the spec and the allowed forms.
+    """
+    if isinstance(spec, bool):
+        raise ConfigError(name, spec, _SPEC_FORMS)
+    if isinstance(spec, int | float):
+        if not math.isfinite(spec):
+            raise ConfigError(name, spec, _SPEC_FORMS)
+        return [float(spec)]
+    if isinstance(spec, list | tuple):
+        if not spec:
+            raise ConfigError(name, spec, _SPEC_FORMS)
+        values: list[Any] = []
+        for item in spec:
+            if isinstance(item, str):
+                values.append(_token(item, spec, name))
+            elif (
+                isinstance(item, int | float) and not isinstance(item, bool) and math.isfinite(item)
+            ):
+                values.append(float(item))
+            else:
+                raise ConfigError(name, spec, _SPEC_FORMS)
+        return values
+    if not isinstance(spec, str):
+        raise ConfigError(name, spec, _SPEC_FORMS)
+    text = spec.strip()
+    if not text:
+        raise ConfigError(name, spec, _SPEC_FORMS)
+    if ":" in text:
+        parts = [p.strip() for p in text.split(":")]
+        if (
+            len(parts) != 3
+            or not _NUMBER.fullmatch(parts[0])
+            or not _NUMBER.fullmatch(parts[1])
+            or not _COUNT.fullmatch(parts[2])
+            or int(parts[2]) < 1
+        ):
+            raise ConfigError(name, spec, _SPEC_FORMS)
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+        if count == 1:
+            return [start]
+        n = count - 1
+        values = [start + (stop - start) * i / n for i in range(n)]
+        return [*values, stop]
+    return [_token(item, spec, name) for item in text.split(",")]
+
+
+# ---------------------------------------------------------------------------------------
+# Dotted keys
+# ---------------------------------------------------------------------------------------
+
+
+_BRACES = re.compile(r"\{([^{}]*)\}")
+
+
+def _expand_braces(key: str) -> list[str]:
+    groups = _BRACES.findall(key)
+    if not groups:
+        if "{" in key or "}" in key:
+            raise ConfigError(key, key, "a brace group is written {a,b,c} (no nesting)")
+        return [key]
+    choices = []
+    for g in groups:
+        items = [s.strip() for s in g.split(",")]
+        if not all(items):
+            raise ConfigError(key, key, "a brace group lists non-empty items: {0,1,4,5}")
+        choices.append(items)
+    template = _BRACES.sub("{}", key)
+    if "{" in template.replace("{}", "") or "}" in template.replace("{}", ""):
+        raise ConfigError(key, key, "a brace group is written {a,b,c} (no nesting)")
+    return [template.format(*combo) for combo in itertools.product(*choices)]
+
+
+def param_name(key: str | Sequence[str]) -> str:
+    """The column name of a parameter: the key as given, a tie's keys joined by ``+``."""
+    if isinstance(key, str):
+        return key
+    if not key or not all(isinstance(k, str) for k in key):
+        raise ConfigError("key", key, "a dotted key or a non-empty list of dotted keys")
+    return "+".join(key)
+
+
+def resolve_key(key: str | Sequence[str]) -> list[str]:
+    """The dotted keys a parameter sets: ties split, braces expanded, shortcuts resolved.
+
+    ``AR`` stays ``"AR"`` (it is handled by :func:`apply_point`).
+
+    >>> resolve_key("sweep+structure.laminate.plies.{0,1}.angle")
+    ['geometry.sweep', 'structure.laminate.plies.0.angle', 'structure.laminate.plies.1.angle']
+    """
+    parts = param_name(key).split("+")
+    keys: list[str] = []
+    for part in parts:
+        part = part.strip()
+        for k in _expand_braces(part):
+            k = SHORTCUTS.get(k, k)
+            if k != AR:
+                _segments(k)
+            if k in keys:
+                raise ConfigError(param_name(key), k, "a key appears twice in the tie")
+            keys.append(k)
+    return keys
+
+
+def apply_point(base: Mapping[str, Any], point: Mapping[Any, Any]) -> dict:
+    """A deep copy of ``base`` with every ``{key: value}`` of ``point`` set.
+
+    Keys are dotted keys, shortcuts, ties (tuple/list of keys, ``a+b`` or braces) or
+    ``AR``.  ``AR`` is applied last, from the chord of the resulting config, so a point
+    may vary both ``geometry.chord`` and ``AR``; it may not also set
+    ``geometry.semispan``.
+
+    Raises:
+        ConfigError: bad keys or indices, ``AR`` without a numeric chord, ``AR`` together
+            with ``geometry.semispan``, or one key set twice.
+    """
+    config = deepcopy(dict(base))
+    ar: Any = _MISSING
+    seen: dict[str, str] = {}
+    for name, value in point.items():
+        for key in resolve_key(name):
+            if key in seen:
+                raise ConfigError(
+                    param_name(name), value, f"sets '{key}', already set by '{seen[key]}'"
+                )
+            seen[key] = param_name(name)
+            if key == AR:
+                ar = value
+            else:
+                set_key(config, key, value)
+    if ar is not _MISSING:
+        if _SEMISPAN in seen:
+            raise ConfigError(AR, ar, f"sets {_SEMISPAN}, which '{seen[_SEMISPAN]}' also sets")
+        chord = get_key(config, _CHORD, None)
+        if not _is_real(chord):
+            raise ConfigError(_CHORD, chord, "AR needs a numeric geometry.chord")
+        if not _is_real(ar):
+            raise ConfigError(AR, ar, "the aspect ratio is a number")
+        set_key(config, _SEMISPAN, float(ar) * float(chord) / 2)
+    return config
+
+
+def _is_real(x: Any) -> bool:
+    if isinstance(x, bool):
+        return False
+    try:
+        float(x)
+    except (TypeError, ValueError):
+        return False
+    return True
+
+
+def grid(params: Sequence[tuple[str | Sequence[str], Sequence[Any]]]) -> list[dict[str, Any]]:
+    """The Cartesian product of the parameters' values, **first parameter slowest**.
+
+    Each point is a dict ``{param_name: value}`` in the order of ``params`` (a tie's
+    name is its keys joined by ``+``).  No parameters give one empty point.
+
+    >>> grid([("sweep", [0, 30]), ("R", [1, 2])])
+    [{'sweep': 0, 'R': 1}, {'sweep': 0, 'R': 2}, {'sweep': 30, 'R': 1}, {'sweep': 30, 'R': 2}]
+
+    Raises:
+        ConfigError: a parameter without values, or two parameters setting the same key.
+    """
+    names: list[str] = []
+    owners: dict[str, str] = {}
+    for key, values in params:
+        name = param_name(key)
+        if name == "point":
+            raise ConfigError(name, name, "'point' is the index column, not a parameter")
+        if not isinstance(values, Sequence) or isinstance(values, str) or not values:
+            raise ConfigError(name, values, "a parameter needs a non-empty list of values")
+        for k in resolve_key(key):
+            if k in owners:
+                raise ConfigError(name, k, f"is already swept by '{owners[k]}'")
+            owners[k] = name
+        names.append(name)
+    return [
+        dict(zip(names, combo, strict=True))
+        for combo in itertools.product(*(list(v) for _, v in params))
+    ]
+
+
+# ---------------------------------------------------------------------------------------
+# Evaluation and executors
+# ---------------------------------------------------------------------------------------
+
+
+def _one_line(text: str) -> str:
+    return " ".join(str(text).split())
+
+
+def evaluate_point(evaluate: Evaluate, index: int, config: dict) -> tuple[int, dict]:
+    """Run ``evaluate(config)`` for grid point ``index``; never raises an ``Exception``.
+
+    Returns ``(index, outputs)``.  If ``evaluate`` raises an ``Exception`` (or returns
+    something else than a mapping) the outputs are ``{"status": "error", "message":
+    "<ExceptionType>: <message>"}`` on one line.  ``KeyboardInterrupt`` and
+    ``SystemExit`` propagate.  A missing ``status`` is set to ``"ok"``.
+    """
+    try:
+        result = evaluate(config)
+    except Exception as exc:
+        return index, {"status": "error", "message": _one_line(f"{type(exc).__name__}: {exc}")}
+    if not isinstance(result, Mapping):
+        return index, {
+            "status": "error",
+            "message": "TypeError: evaluate returned "
+            f"{type(result).__name__}, expected a dict of outputs",
+        }
+    out = {str(k): v for k, v in result.items()}
+    out.setdefault("status", "ok")
+    return index, out
+
+
+def serial_executor(
+    evaluate: Evaluate, tasks: Sequence[Task], jobs: int = 1
+) -> Iterator[tuple[int, dict]]:
+    """Evaluate the tasks one after the other in this process (``jobs`` is ignored)."""
+    for index, config in tasks:
+        yield evaluate_point(evaluate, index, config)
+
+
+def _ignore_sigint() -> None:
+    """Pool worker initializer: Ctrl-C is handled by the parent, which stops the pool."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def process_executor(
+    evaluate: Evaluate, tasks: Sequence[Task], jobs: int
+) -> Iterator[tuple[int, dict]]:
+    """Evaluate the tasks in a ``ProcessPoolExecutor`` of ``min(jobs, len(tasks))`` workers.
+
+    ``evaluate`` and the configs are pickled to ``spawn``-ed workers, so ``evaluate``
+    must be a module-level function of an importable module.  At most ``2 * workers``
+    tasks are in flight.  If the consumer stops early (Ctrl-C, an error), the pending
+    tasks are cancelled and the workers terminated.
+
+    Raises:
+        TypeError: if ``evaluate`` cannot be pickled.
+    """
+    workers = min(jobs, len(tasks))
+    if workers <= 1:
+        yield from serial_executor(evaluate, tasks)
+        return
+    try:
+        pickle.dumps(evaluate)
+    except Exception as exc:
+        raise TypeError(
+            f"evaluate = {evaluate!r} cannot be sent to worker processes "
+            f"({exc}); use a module-level function, or jobs=1"
+        ) from exc
+    pool = ProcessPoolExecutor(
+        max_workers=workers,
+        mp_context=multiprocessing.get_context(MP_START_METHOD),
+        initializer=_ignore_sigint,
+    )
+    todo = iter(tasks)
+    pending: set[Future] = set()
+    clean = False
+
+    def submit(n: int) -> None:
+        for index, config in itertools.islice(todo, n):
+            pending.add(pool.submit(evaluate_point, evaluate, index, config))
+
+    try:
+        submit(2 * workers)
+        while pending:
+            done, still = wait(pending, return_when=FIRST_COMPLETED)
+            pending.clear()
+            pending.update(still)
+            # results first, so that an exception (KeyboardInterrupt) loses none of them
+            for future in sorted(done, key=lambda f: f.exception() is not None):
+                yield future.result()
+            submit(2 * workers - len(pending))
+        clean = True
+    finally:
+        if clean:
+            pool.shutdown(wait=True)
+        else:
+            for future in pending:
+                future.cancel()
+            for proc in list((getattr(pool, "_processes", None) or {}).values()):
+                proc.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
+#: Executors by name; ``run_sweep(executor=...)`` accepts these names or an executor.
+EXECUTORS: dict[str, Executor] = {"serial": serial_executor, "process": process_executor}
+
+
+# ---------------------------------------------------------------------------------------
+# CSV
+# ---------------------------------------------------------------------------------------
+
+
+def format_value(v: Any) -> str:
+    """The CSV text of a value: floats by ``repr`` (exact round-trip), ``None`` empty.
+
+    Numpy scalars are converted to Python ones first; bools are ``True``/``False``;
+    strings and anything else (``str(v)``) are put on one line.
+
+    >>> format_value(0.1 + 0.2), format_value(3), format_value(None), format_value(True)
+    ('0.30000000000000004', '3', '', 'True')
+    """
+    if v is None:
+        return ""
+    if getattr(v, "shape", None) == () and hasattr(v, "item"):
+        v = v.item()
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, int):
+        return str(int(v))
+    if isinstance(v, float):
+        return repr(float(v))
+    if isinstance(v, complex):
+        return repr(complex(v))
+    text = v if isinstance(v, str) else str(v)
+    return text if "\n" not in text and "\r" not in text else _one_line(text)
+
+
+def _same_cell(found: str, expected: str) -> bool:
+    if found == expected:
+        return True
+    if _NUMBER.fullmatch(found.strip()) and _NUMBER.fullmatch(expected.strip()):
+        return float(found) == float(expected)
+    return False
+
+
+def _csv_line(cells: Iterable[str]) -> str:
+    buf = io.StringIO()
+    csv.writer(buf, lineterminator="\n").writerow(list(cells))
+    return buf.getvalue()
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        with open(tmp, "w", encoding="utf-8", newline="") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    finally:
+        if tmp.exists():
+            tmp.unlink()
+
+
+def _output_columns(
+    rows: Mapping[int, Mapping[str, str]], fixed: Sequence[str] | None, exclude: set[str]
+) -> list[str]:
+    """Output columns: ``fixed`` (+ status, message), else in order of appearance.
+
+    Without ``fixed``: the keys of non-error rows in ``point`` order, then any other key of
+    error rows, then ``status`` and ``message`` if still absent.  This order does not
+    depend on the order in which points finished.
+    """
+    if fixed is not None:
+        cols = [c for c in dict.fromkeys(fixed) if c not in exclude]
+    else:
+        cols = []
+        ordered = [rows[i] for i in sorted(rows)]
+        for errors in (False, True):
+            for row in ordered:
+                if (row.get("status") == "error") == errors:
+                    cols.extend(k for k in row if k not in cols and k not in exclude)
+    cols.extend(k for k in ("status", "message") if k not in cols)
+    return cols
+
+
+class _CsvSink:
+    """The output file: rows appended and flushed as points finish, rewritten at the end."""
+
+    def __init__(
+        self,
+        path: Path,
+        names: list[str],
+        param_cells: list[list[str]],
+        rows: dict[int, dict[str, str]],
+        out_cols: list[str],
+        fixed: Sequence[str] | None,
+    ):
+        self.path, self.names, self.param_cells = path, names, param_cells
+        self.rows, self.out_cols, self.fixed = rows, out_cols, fixed
+        self.handle: io.TextIOWrapper | None = None
+        self.rewrite(self.out_cols)
+
+    def _text(self, out_cols: list[str]) -> str:
+        lines = [_csv_line(["point", *self.names, *out_cols])]
+        for i in sorted(self.rows):
+            lines.append(self._line(i, out_cols))
+        return "".join(lines)
+
+    def _line(self, i: int, out_cols: list[str]) -> str:
+        row = self.rows[i]
+        return _csv_line([str(i), *self.param_cells[i], *(row.get(c, "") for c in out_cols)])
+
+    def rewrite(self, out_cols: list[str]) -> None:
+        """Atomically rewrite the whole file sorted by point, then reopen for appending."""
+        self.close()
+        self.out_cols = out_cols
+        _write_atomic(self.path, self._text(out_cols))
+        self.handle = open(self.path, "a", encoding="utf-8", newline="")
+
+    def add(self, index: int, cells: dict[str, str]) -> None:
+        """Record a finished point: append its row, or rewrite if it brings new columns."""
+        self.rows[index] = cells
+        new = [] if self.fixed is not None else [c for c in cells if c not in self.out_cols]
+        if new:
+            self.rewrite(self.out_cols + new)
+        else:
+            assert self.handle is not None
+            self.handle.write(self._line(index, self.out_cols))
+            self.handle.flush()
+
+    def close(self) -> None:
+        if self.handle is not None:
+            self.handle.close()
+            self.handle = None
+
+    def finish(self, exclude: set[str]) -> None:
+        """Final rewrite: sorted by point, columns in their deterministic order."""
+        self.close()
+        self.out_cols = _output_columns(self.rows, self.fixed, exclude)
+        _write_atomic(self.path, self._text(self.out_cols))
+
+
+def _read_existing(
+    path: Path, names: list[str], param_cells: list[list[str]]
+) -> tuple[list[str], dict[int, dict[str, str]]]:
+    """Parse a previous run's CSV: its output columns and its rows (non-empty cells).
+
+    A truncated last line (a killed writer) is dropped.  A point listed twice keeps its
+    first row.
+
+    Raises:
+        ConfigError: if the parameter columns or values do not match the grid, or the
+            file is not such a CSV.
+    """
+    text = path.read_text(encoding="utf-8")
+    if not text.endswith("\n"):
+        text = text[: text.rfind("\n") + 1]
+    if not text.strip():
+        return [], {}
+    records = list(csv.reader(io.StringIO(text)))
+    header, body = records[0], records[1:]
+    n = len(names)
+    if header[:1] != ["point"] or header[1 : 1 + n] != names:
+        raise ConfigError(
+            str(path),
+            ",".join(header[: 1 + n]),
+            f"resume needs the columns point,{','.join(names)} (the same "
+            "parameters, in the same order); run without resume to overwrite "
+            "it, or write to another file",
+        )
+    out_cols = header[1 + n :]
+    rows: dict[int, dict[str, str]] = {}
+    for lineno, rec in enumerate(body, start=2):
+        if not rec:
+            continue
+        if len(rec) != len(header):
+            raise ConfigError(
+                str(path),
+                f"line {lineno}",
+                f"has {len(rec)} cells, the header {len(header)}: the file is corrupt",
+            )
+        if not rec[0].isdigit() or int(rec[0]) >= len(param_cells):
+            raise ConfigError(
+                str(path),
+                f"point {rec[0]}",
+                f"is not a point of this "
+                f"sweep's grid (0..{len(param_cells) - 1}); resume needs the same "
+                "parameters and values",
+            )
+        i = int(rec[0])
+        for name, found, expected in zip(names, rec[1 : 1 + n], param_cells[i], strict=True):
+            if not _same_cell(found, expected):
+                raise ConfigError(
+                    name,
+                    found,
+                    f"at point {i} of {path}, but this sweep's "
+                    f"grid has {expected} there; resume needs the same "
+                    "parameters and values (run without resume to overwrite)",
+                )
+        if i not in rows:
+            rows[i] = {c: v for c, v in zip(out_cols, rec[1 + n :], strict=True) if v != ""}
+    return out_cols, rows
+
+
+# ---------------------------------------------------------------------------------------
+# The sweep
+# ---------------------------------------------------------------------------------------
+
+
+def run_sweep(
+    base: Mapping[str, Any],
+    params: Sequence[tuple[str | Sequence[str], Sequence[Any]]],
+    evaluate: Evaluate,
+    out: str | os.PathLike[str],
+    *,
+    jobs: int | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    columns: Sequence[str] | None = None,
+    executor: str | Executor = "process",
+    retry_errors: bool = False,
+) -> pandas.DataFrame:
+    """Evaluate every point of ``grid(params)`` applied to ``base``; write and return a table.
+
+    Args:
+        base: the wing config; each point evaluates ``apply_point(base, point)``.
+        params: ``[(key, values), ...]``; see :func:`grid` (first parameter slowest).
+        evaluate: ``config -> dict`` of outputs.  For ``jobs > 1`` it must be picklable (a
+            module-level function).  An ``Exception`` it raises makes an error row
+            (``status="error"``, ``message="Type: text"``, other outputs empty) and the
+            sweep goes on.
+        out: the CSV file (parent directories are created).
+        jobs: worker processes; ``None`` means ``os.cpu_count()``; ``1`` runs in this
+            process, in a plain loop.
+        resume: keep the rows of an existing ``out`` and compute only the missing points.
+            Every row present counts as finished, **error rows included** (a failure is
+            assumed to be deterministic; pass ``retry_errors=True`` to recompute them).
+            The resumed file equals a fresh run's.  Resume assumes ``base`` and
+            ``evaluate`` unchanged; it checks the parameter columns and values.  Without
+            ``resume`` an existing file is overwritten.
+        progress: show a tqdm bar on stderr.  Nothing is printed on stdout.
+        columns: the output columns, in order (``status`` and ``message`` are added at the
+            end if absent; other outputs are dropped).  Default: the order of the first
+            (lowest-point) successful result, new keys appended, then ``status`` and
+            ``message``.
+        executor: a name of :data:`EXECUTORS` or an executor function; used when
+            ``jobs > 1``.
+        retry_errors: with ``resume``, recompute the points whose row has status "error".
+
+    Returns:
+        The final CSV read back with pandas (floats round-trip exactly).
+
+    CSV: ``point``, the parameters (named as given), the outputs.  Rows are appended and
+    flushed as points finish, so a killed run keeps every finished point; at the end (also
+    after Ctrl-C or an error) the file is atomically rewritten sorted by ``point``.  Output
+    keys named ``point`` or like a parameter are dropped (the column holds the input).
+
+    Raises:
+        ConfigError: bad parameters/keys (before anything is evaluated), a bad ``jobs``, or
+            an existing file that does not match the grid on resume.
+        KeyboardInterrupt: after the finished rows have been written.
+    """
+    import pandas as pd
+    from tqdm import tqdm
+
+    path = Path(out)
+    if jobs is None:
+        jobs = os.cpu_count() or 1
+    if isinstance(jobs, bool) or not isinstance(jobs, int) or jobs < 1:
+        raise ConfigError("jobs", jobs, "a positive integer, or None for all CPUs")
+    if isinstance(executor, str):
+        if executor not in EXECUTORS:
+            raise ConfigError("executor", executor, f"one of {', '.join(sorted(EXECUTORS))}")
+        run = EXECUTORS[executor]
+    elif callable(executor):
+        run = executor
+    else:
+        raise ConfigError("executor", executor, "an executor name or function")
+    if jobs == 1:
+        run = serial_executor
+
+    points = grid(params)
+    names = [param_name(k) for k, _ in params]
+    exclude = {"point", *names}
+    fixed = None if columns is None else [str(c) for c in columns]
+    param_cells = [[format_value(p[n]) for n in names] for p in points]
+
+    rows: dict[int, dict[str, str]] = {}
+    out_cols: list[str] = [] if fixed is None else _output_columns({}, fixed, exclude)
+    if resume and path.is_file():
+        found_cols, rows = _read_existing(path, names, param_cells)
+        if retry_errors:
+            rows = {i: r for i, r in rows.items() if r.get("status") != "error"}
+        if fixed is None:
+            out_cols = found_cols
+    tasks = [(i, apply_point(base, p)) for i, p in enumerate(points) if i not in rows]
+
+    path.parent.mkdir(parents=True, exist_ok=True)
+    sink = _CsvSink(path, names, param_cells, rows, list(out_cols), fixed)
+    n_errors = sum(r.get("status") == "error" for r in rows.values())
+    bar = tqdm(
+        total=len(points),
+        initial=len(points) - len(tasks),
+        desc="sweep",
+        unit="pt",
+        file=sys.stderr,
+        disable=not progress,
+        dynamic_ncols=True,
+    )
+    try:
+        for index, result in run(evaluate, tasks, jobs):
+            cells = {k: format_value(v) for k, v in result.items() if k not in exclude}
+            if fixed is not None:
+                cells = {k: cells[k] for k in sink.out_cols if k in cells}
+            sink.add(index, {k: v for k, v in cells.items() if v != ""})
+            if cells.get("status") == "error":
+                n_errors += 1
+                bar.set_postfix(errors=n_errors, refresh=False)
+            bar.update(1)
+    finally:
+        bar.close()
+        sink.finish(exclude)
+    # pandas >= 3 parses floats exactly by default (and deprecates float_precision)
+    exact = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+    return pd.read_csv(path, **exact)

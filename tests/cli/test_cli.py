@@ -1,0 +1,148 @@
+"""The CLI: exit codes, one-line errors, JSON equal to the API (issue 2)."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+import aeroflut
+from aeroflut.cli import app
+from tests.helpers import CONFIGS
+
+runner = CliRunner()
+GOLAND = str(CONFIGS / "goland.yaml")
+
+
+def run(*args):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+@pytest.fixture(scope="module")
+def flutter_json():
+    res = run("flutter", GOLAND, "--json")
+    assert res.exit_code == 0, res.output
+    return json.loads(res.stdout)
+
+
+def test_flutter_json_equals_api(flutter_json):
+    api = aeroflut.flutter(aeroflut.load_config(GOLAND))
+    assert flutter_json["flutter"]["speed"] == api.flutter.speed
+    assert flutter_json["flutter"]["frequency"] == api.flutter.frequency
+    for key in (
+        "speed",
+        "normal_speed",
+        "frequency",
+        "frequency_hz",
+        "reduced_frequency",
+        "lambda_F",
+        "Omega_F",
+        "mode",
+    ):
+        assert key in flutter_json["flutter"]
+    assert flutter_json["omega_h"] == pytest.approx(14.0755, rel=1e-4)
+    assert len(flutter_json["crossings"]) >= 1
+
+
+def test_flutter_table_shows_units():
+    res = run("flutter", GOLAND)
+    assert res.exit_code == 0
+    assert "136.95" in res.stdout and "m/s" in res.stdout and "rad/s" in res.stdout
+
+
+def test_divergence_and_modes_json():
+    d = json.loads(run("divergence", GOLAND, "--json").stdout)
+    for key in ("speed", "dynamic_pressure", "normal_dynamic_pressure", "Qn", "lambda_div"):
+        assert key in d["divergence"]
+    m = json.loads(run("modes", GOLAND, "--json").stdout)
+    assert m["frequencies"][0] == pytest.approx(48.15, rel=2e-4)
+    assert m["frequencies"] == sorted(m["frequencies"])
+    none = json.loads(run("divergence", CONFIGS / "goland_swept30.yaml", "--json").stdout)
+    assert none["divergence"] is None and "no divergence" in none["message"]
+
+
+def test_set_overrides_and_check():
+    res = run(
+        "check", GOLAND, "--json", "--set", "structure.shear.R=50", "--set", "geometry.sweep=-30"
+    )
+    assert res.exit_code == 0, res.output
+    d = json.loads(res.stdout)
+    for key in ("omega_h", "C", "E1", "E2", "GJ_eff"):
+        assert key in d
+    assert d["E1"] > 0 and d["GJ_eff"] < 0.987e6
+    swept = json.loads(run("flutter", GOLAND, "--json", "--set", "geometry.sweep=-30").stdout)
+    assert swept["flutter"]["speed"] != pytest.approx(136.95, rel=1e-3)
+
+
+def test_vg_plot_and_mode_plot(tmp_path):
+    vg, png, mode = tmp_path / "vg.csv", tmp_path / "vgf.png", tmp_path / "mode.png"
+    res = run("flutter", GOLAND, "--vg", vg, "--plot", png, "--modes-plot", mode)
+    assert res.exit_code == 0, res.output
+    import pandas as pd
+
+    df = pd.read_csv(vg)
+    assert {"mode", "k [-]", "speed [m/s]", "frequency [rad/s]", "damping g [-]"} <= set(df)
+    assert df["mode"].nunique() >= 6
+    assert png.stat().st_size > 10_000 and mode.stat().st_size > 10_000
+
+
+def _bad(tmp_path, mutate):
+    raw = yaml.safe_load(open(GOLAND))
+    raw["structure"]["beam"]["EI"] = 9.77e6
+    raw["structure"]["beam"]["GJ"] = 0.987e6
+    mutate(raw)
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    return p
+
+
+CASES = {
+    "missing key": (lambda r: r["geometry"].pop("chord"), "geometry.chord"),
+    "wrong type": (lambda r: r["geometry"].update(semispan="long"), "geometry.semispan"),
+    "negative stiffness": (lambda r: r["structure"]["beam"].update(GJ=-1.0), "structure.beam.GJ"),
+    "|a| >= 1": (lambda r: r["geometry"].update(elastic_axis=1.0), "geometry.elastic_axis"),
+    "|sweep| >= 90": (lambda r: r["geometry"].update(sweep=95), "geometry.sweep"),
+    "non-finite": (lambda r: r["inertia"].update(mass=float("nan")), "inertia.mass"),
+    "unknown key": (lambda r: r["geometry"].update(span=3.0), "geometry.span"),
+    "bad warping": (lambda r: r["structure"].update(warping="partly"), "structure.warping"),
+    "both beam and laminate": (lambda r: r["structure"].update(laminate={}), "structure"),
+    "mass not definite": (
+        lambda r: r["inertia"].update(pitch_inertia=0.1),
+        "inertia.pitch_inertia",
+    ),
+}
+
+
+@pytest.mark.parametrize("case", list(CASES))
+def test_bad_input_is_one_line_exit_2(tmp_path, case):
+    mutate, key = CASES[case]
+    res = run("flutter", _bad(tmp_path, mutate))
+    assert res.exit_code == 2, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and key in lines[0], res.stderr
+    assert "Traceback" not in res.output
+
+
+def test_not_yaml_and_missing_file(tmp_path):
+    p = tmp_path / "x.yaml"
+    p.write_text("geometry: [1, 2\n  chord: : :\n")
+    for target in (p, tmp_path / "nope.yaml"):
+        res = run("modes", target)
+        assert res.exit_code == 2
+        assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_bad_set_option():
+    res = run("flutter", GOLAND, "--set", "geometry.sweep")
+    assert res.exit_code == 2 and "--set" in res.stderr
+
+
+def test_installed_console_script_runs():
+    """The entry point a user types (subprocess, no traceback on bad input)."""
+    exe = [sys.executable, "-m", "aeroflut"]
+    out = subprocess.run(exe + ["modes", GOLAND, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    bad = subprocess.run(exe + ["modes", "missing.yaml"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "Traceback" not in bad.stderr
