@@ -229,6 +229,161 @@ def _check(config, json_out, set_):
                 typer.echo("    " + " ".join(f"{v:12.5g}" for v in row))
 
 
+# ----------------------------------------------------------------- sweeps and studies
+JobsOpt = Annotated[int | None, typer.Option(
+    "--jobs", help="Worker processes (default: all cores; 1 = in-process).")]
+ResumeOpt = Annotated[bool, typer.Option("--resume", help="Compute only missing points.")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", help="No progress bar.")]
+
+
+@app.command()
+def sweep(
+    config: ConfigArg,
+    param: Annotated[list[str], typer.Option(
+        "--param", help="Swept key (dotted, or R, sweep, x0, warping, AR, density).")],
+    values: Annotated[list[str], typer.Option(
+        "--values", help="start:stop:count, a comma list or words; one per --param.")],
+    out: Annotated[Path, typer.Option("--out", help="CSV file of the results.")],
+    plot: Annotated[Path | None, typer.Option(help="Plot against the first param.")] = None,
+    jobs: JobsOpt = None,
+    resume: ResumeOpt = False,
+    quiet: QuietOpt = False,
+    set_: SetOpt = None,
+    debug: DebugOpt = False,
+):
+    """Flutter and divergence over a grid of parameters (one CSV row per point)."""
+    _sweep(config, param, values, out, plot, jobs, resume, quiet, set_, debug=debug)
+
+
+@command
+def _sweep(config, param, values, out, plot, jobs, resume, quiet, set_):
+    from .study import plot_sweep, wing_sweep
+    from .sweep import apply_point, param_name, parse_values
+
+    if len(param) != len(values):
+        raise ConfigError("--values", len(values), f"give one --values per --param "
+                          f"({len(param)} --param)")
+    raw = cfg.read_yaml(config)
+    raw = apply_point(raw, dict(map(cfg.parse_override, set_ or [])))
+    cfg.wing_from_dict(raw)  # the base must be valid before any point runs
+    params = [(p, parse_values(v, name=p)) for p, v in zip(param, values, strict=True)]
+    df = wing_sweep(raw, params, out, jobs=jobs, resume=resume, progress=not quiet)
+    if plot:
+        names = [param_name(p) for p in param]
+        plot_sweep(df, plot, x=names[0], y=["flutter_speed", "divergence_speed"],
+                   curves=names[1:] or None, title=f"{config.stem}: sweep of {names[0]}")
+    bad = int((df["status"] == "error").sum())
+    typer.echo(f"{len(df)} points -> {out}" + (f" ({bad} errors)" if bad else ""), err=True)
+
+
+@app.command()
+def study(
+    file: Annotated[Path, typer.Argument(help="Study file (YAML).")],
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("results"),
+    jobs: JobsOpt = None,
+    resume: ResumeOpt = False,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+):
+    """Run a study file: its sweep to OUT/NAME.csv and its plot to OUT/NAME.png."""
+    _study(file, out, jobs, resume, quiet, debug=debug)
+
+
+@command
+def _study(file, out, jobs, resume, quiet):
+    from .study import load_study, run_study
+
+    st = load_study(file)
+    run_study(st, out, jobs=jobs, resume=resume, progress=not quiet)
+    typer.echo(f"{st.name}: {out / (st.name + '.csv')}, {out / (st.name + '.png')}", err=True)
+
+
+@app.command()
+def figures(
+    out: Annotated[Path, typer.Option("--out", help="Output directory.")] = Path("results"),
+    only: Annotated[str | None, typer.Option(help="Figure numbers, e.g. 2,3.")] = None,
+    jobs: JobsOpt = None,
+    quiet: QuietOpt = False,
+    debug: DebugOpt = False,
+):
+    """Regenerate the paper's Figs. 2-12 (figNN.csv and figNN.png)."""
+    _figures(out, only, jobs, quiet, debug=debug)
+
+
+@command
+def _figures(out, only, jobs, quiet):
+    from .figures import make_figures
+
+    try:
+        numbers = [int(x) for x in only.split(",")] if only else None
+    except ValueError:
+        raise ConfigError("--only", only, "comma-separated figure numbers, e.g. 2,3") from None
+    for png in make_figures(out, numbers, jobs=jobs, progress=not quiet):
+        typer.echo(str(png), err=True)
+
+
+@app.command()
+def static(
+    config: ConfigArg,
+    speed: Annotated[float, typer.Option("--speed", help="Free-stream speed V in m/s.")],
+    alpha: Annotated[float, typer.Option(
+        "--alpha", help="Rigid angle of attack in the streamwise plane, in deg.")],
+    out: Annotated[Path | None, typer.Option(
+        "--out", help="Write the spanwise distributions to CSV.")] = None,
+    plot: Annotated[Path | None, typer.Option(
+        help="Draw deflection, twist and lift along the span (PNG).")] = None,
+    json_out: JsonOpt = False,
+    set_: SetOpt = None,
+    debug: DebugOpt = False,
+):
+    """Static aeroelastic response to a rigid angle of attack (exact, subcritical)."""
+    _static(config, speed, alpha, out, plot, json_out, set_, debug=debug)
+
+
+@command
+def _static(config, speed, alpha, out, plot, json_out, set_):
+    from . import static as st
+
+    if not (math.isfinite(speed) and speed > 0):
+        raise ConfigError("--speed", speed, "must be > 0 m/s")
+    if not (math.isfinite(alpha) and abs(alpha) < 90):
+        raise ConfigError("--alpha", alpha, "must be in (-90, 90) deg")
+    wing = _load(config, set_)
+    res = st.static_response(wing, speed, math.radians(alpha))
+    if out:
+        st.write_csv(res, out)
+    if plot:
+        st.plot(res, plot, title=f"Static response of {wing.name}: V = {speed:g} m/s, "
+                f"alpha = {alpha:g} deg")
+    if json_out:
+        emit_json(res.to_dict())
+        return
+    typer.echo(f"Static response of {wing.name} (sweep {math.degrees(wing.sweep):g} deg, "
+               f"V = {speed:g} m/s, alpha = {alpha:g} deg, alpha_n = "
+               f"{math.degrees(res.alpha_n):.4g} deg, q_n = {res.normal_dynamic_pressure:.6g} Pa)")
+    if res.status != "ok":
+        typer.echo(f"  WARNING: {res.message}")
+    typer.echo(_table([
+        ("lift", f"{res.lift_total:.6g}", "N"),
+        ("rigid-wing lift", f"{res.rigid_lift:.6g}", "N"),
+        ("lift effectiveness", f"{res.lift_effectiveness:.6g}", "- (elastic / rigid)"),
+        ("root bending moment", f"{res.root_bending_moment:.6g}", "N m"),
+        ("root torque", f"{res.root_torque:.6g}", "N m (nose-up)"),
+        ("tip deflection h", f"{res.tip_deflection:.6g}", "m"),
+        ("tip twist theta", f"{math.degrees(res.tip_twist):.6g}", "deg"),
+        ("divergence speed V_D", "none" if res.divergence_speed is None
+         else f"{res.divergence_speed:.4f}", "m/s"),
+    ]))
+    if res.status == "ok":
+        typer.echo(f"  {res.message}")
+    typer.echo("  eta [-]     h [m]         theta [deg]    lift [N/m]")
+    for i in range(0, len(res.eta), max(1, (len(res.eta) - 1) // 10)):
+        typer.echo(f"  {res.eta[i]:5.3f}  {res.h[i]:12.5g}  {math.degrees(res.theta[i]):12.5g}"
+                   f"  {res.lift[i]:12.6g}")
+    if out:
+        typer.echo(f"  spanwise table -> {out}", err=True)
+
+
 def main() -> None:
     """Console entry point."""
     try:

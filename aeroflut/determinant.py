@@ -23,6 +23,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm, schur, solve_sylvester
 
+from .errors import SolverError
+
 #: eigenvector condition number above which the Schur path is used
 COND_MAX = 1e7
 #: |Re lambda| (per unit nondimensional length) above which a block is referred to an end
@@ -96,6 +98,8 @@ def log_det(A: np.ndarray, n_disp: int) -> np.ndarray:
     Exact up to a multiple of 2 pi i; zeros of det D are poles of ``-log``.
     """
     A = np.asarray(A)
+    if not np.all(np.isfinite(A)):
+        raise SolverError("the ODE operator has non-finite entries")
     L, cond, _ = _eig_path(A, n_disp)
     bad = ~(cond < COND_MAX)
     if np.any(bad):

@@ -19,6 +19,7 @@ from .determinant import Determinant, null_solution
 from .modes import natural_frequencies
 from .operator import Operator, build_operator, mass_rows
 from .roots import secant_log
+from .errors import SolverError
 from .wing import Wing
 
 
@@ -64,7 +65,8 @@ class FlutterPoint:
 class Branch:
     """One tracked V-g-f branch: arrays along decreasing k.
 
-    k [-], speed [m/s], frequency [rad/s], damping g [-].
+    k [-], speed [m/s], frequency [rad/s], damping g [-], eigenvalue
+    p = omega^2/(1 + i g) [rad^2/s^2].
     """
 
     mode: int
@@ -72,6 +74,7 @@ class Branch:
     speed: np.ndarray
     frequency: np.ndarray
     damping: np.ndarray
+    eigenvalue: np.ndarray
     complete: bool = True
     message: str = ""
 
@@ -127,6 +130,8 @@ class _FlutterProblem:
         self._ms = mass_rows(wing)
 
     def operator(self, k: float, density_factor: float = 1.0) -> Operator:
+        if not (np.isfinite(k) and k > 0):
+            raise SolverError(f"reduced frequency k = {k!r} left the range k > 0")
         w = self.wing
         rows = self._ms + harmonic_load_rows(
             k, w.semichord, w.elastic_axis, w.sweep, w.density * density_factor
@@ -161,8 +166,10 @@ def _track(prob: _FlutterProblem, mode: int, omega0: float, opts) -> Branch:
     for s in (0.25, 0.5, 0.75, 1.0):
         p, _, ok = prob.solve(k_max, p, s)
         if not ok:
-            return Branch(mode, *(np.array([]),) * 4, complete=False,
-                          message=f"mode {mode}: no aeroelastic root at k = {k_max}")
+            empty = np.array([])
+            return Branch(mode, empty, empty, empty, empty, empty.astype(complex),
+                          complete=False,
+                          message=f"mode {mode + 1}: no aeroelastic root at k = {k_max}"), 0.0
     ks, ps = [k_max], [p]
     dlog = np.log(10) / opts.steps_per_decade
     h = dlog
@@ -182,9 +189,12 @@ def _track(prob: _FlutterProblem, mode: int, omega0: float, opts) -> Branch:
         if not ok or gap > 0.1 or abs(p_new - ps[-1]) > 0.3 * abs(ps[-1]):
             h /= 2
             if h < dlog / 256:
-                message = f"mode {mode}: tracking stalled at k = {ks[-1]:.4g}"
+                message = f"mode {mode + 1}: tracking stalled at k = {ks[-1]:.4g}"
                 break
             continue
+        if (1 / p_new).real <= 0:
+            # omega^2 -> 0: the branch turns static (divergence-like) and V is undefined
+            break
         worst = max(worst, gap)
         ks.append(k_new)
         ps.append(p_new)
@@ -195,33 +205,74 @@ def _track(prob: _FlutterProblem, mode: int, omega0: float, opts) -> Branch:
     k = np.array(ks)
     og = np.array([_omega_g(p) for p in ps])
     speed = og[:, 0] * b / (k * cosl)
-    return Branch(mode, k, speed, og[:, 0], og[:, 1], complete=not message, message=message,
-                  ), worst
+    return Branch(mode, k, speed, og[:, 0], og[:, 1], np.array(ps), complete=not message,
+                  message=message), worst
 
 
-def _refine_crossing(prob: _FlutterProblem, k0: float, omega0: float):
-    """Newton on real (k, omega): det D(k, omega^2) = 0 (MODEL.md section 6)."""
+def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
+    """Newton on the real pair (k, omega) of det D(k, omega^2) = 0 (MODEL.md section 6).
+
+    Returns the root, or None if an iterate leaves ``bounds`` (k range) or stalls.
+    """
     x = np.array([k0, omega0])
-    for _ in range(30):
+    step = np.full(2, np.inf)
+    for _ in range(25):
         k, w = x
         L0 = prob.logdet(k)(w * w)
         dk, dw = 1e-7 * k, 1e-7 * w
         Lk = prob.logdet(k + dk)(w * w)
         Lw = prob.logdet(k)((w + dw) ** 2)
-        # secant derivatives of f, divided by f: (f(x + dx) - f(x)) / (dx f(x)), exact
-        # ratios so a step comparable to the distance to the root stays a plain secant
+        # secant derivatives of f divided by f, (f(x + dx) - f(x)) / (dx f(x)): exact
+        # ratios, so a step comparable to the distance to the root stays a plain secant
         J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
         Jr = np.array([J.real, J.imag])
-        try:
-            step = np.linalg.solve(Jr, np.array([-1.0, 0.0]))
-        except np.linalg.LinAlgError:
+        if not np.all(np.isfinite(Jr)) or abs(np.linalg.det(Jr)) == 0:
             return None
-        # damp wild steps: stay within 20 % of the current point
-        scale = max(1.0, np.max(np.abs(step / x)) / 0.2)
-        x = x + step / scale
+        step = np.linalg.solve(Jr, np.array([-1.0, 0.0]))
+        # damp wild steps: at most 20 % of the current point
+        x = x + step / max(1.0, np.max(np.abs(step / x)) / 0.2)
+        if not (bounds[0] <= x[0] <= bounds[1] and x[1] > 0):
+            return None
         if np.all(np.abs(step) <= 1e-13 * np.abs(x)):
             return x
-    return x if np.all(np.abs(step) <= 1e-9 * np.abs(x)) else None
+    return x if np.all(np.abs(step) <= 1e-10 * np.abs(x)) else None
+
+
+def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
+    """The g = 0 point between tracked points j and j + 1 of a branch, to machine precision.
+
+    Newton on (k, omega) from the linear interpolation; if it strays, Brent's method on
+    g(k) (each g from the continued eigenvalue), then Newton again from there.
+    """
+    g = br.damping
+    t = g[j] / (g[j] - g[j + 1])
+    k_hi, k_lo = br.k[j], br.k[j + 1]
+    bounds = (0.5 * k_lo, 2.0 * k_hi)
+    k0 = k_hi + t * (k_lo - k_hi)
+    w0 = br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j])
+    x = _newton_crossing(prob, k0, w0, bounds)
+    if x is not None:
+        return x
+    p_hi, p_lo = br.eigenvalue[j], br.eigenvalue[j + 1]
+
+    def damping(k):
+        s = np.log(k / k_hi) / np.log(k_lo / k_hi)
+        p, _, ok = prob.solve(k, p_hi + s * (p_lo - p_hi))
+        if not ok:
+            raise SolverError(f"no eigenvalue at k = {k:.6g} while refining a crossing")
+        return _omega_g(p)[1]
+
+    from scipy.optimize import brentq
+
+    try:
+        k = brentq(damping, k_lo, k_hi, xtol=1e-14 * k_hi, rtol=1e-14)
+    except (ValueError, SolverError):
+        return None
+    s = np.log(k / k_hi) / np.log(k_lo / k_hi)
+    p, _, _ = prob.solve(k, p_hi + s * (p_lo - p_hi))
+    w = _omega_g(p)[0]
+    polished = _newton_crossing(prob, k, w, bounds)
+    return polished if polished is not None else np.array([k, w])
 
 
 def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None = None,
@@ -238,24 +289,19 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
     modes = natural_frequencies(wing, opts.n_modes)
     prob = _FlutterProblem(wing)
     prob.n_det = modes.n_det
-    branches, crossings = [], []
+    branches, crossings, unrefined = [], [], []
     worst = 0.0
     b, cosl, wh = wing.semichord, np.cos(wing.sweep), wing.omega_h
     for i, w0 in enumerate(modes.frequencies):
-        out = _track(prob, i, w0, opts)
-        if isinstance(out, Branch):
-            branches.append(out)
-            continue
-        br, wst = out
+        br, wst = _track(prob, i, w0, opts)
         branches.append(br)
         worst = max(worst, wst)
         g = br.damping
         for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
-            t = g[j] / (g[j] - g[j + 1])
-            k0 = br.k[j] + t * (br.k[j + 1] - br.k[j])
-            w_0 = br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j])
-            x = _refine_crossing(prob, k0, w_0)
+            x = _refine_crossing(prob, br, j)
             if x is None:
+                unrefined.append(f"mode {i + 1}: a g = 0 crossing near V = "
+                                 f"{br.speed[j]:.4g} m/s could not be refined")
                 continue
             k, w = float(x[0]), float(x[1])
             v = w * b / (k * cosl)
@@ -267,7 +313,7 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
     crossings.sort(key=lambda c: c.speed)
     onsets = [c for c in crossings if c.onset]
     critical = onsets[0] if onsets else (crossings[0] if crossings else None)
-    msgs = [br.message for br in branches if br.message]
+    msgs = [br.message for br in branches if br.message] + unrefined
     if critical is None:
         msgs.insert(0, f"no flutter crossing for k in [{opts.k_min}, {opts.k_max}]"
                     + (f" below {opts.speed_max} m/s" if opts.speed_max else ""))

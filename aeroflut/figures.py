@@ -1,0 +1,49 @@
+"""The paper's Figs. 2-12 regenerated: each is a study file under configs/figures/."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import yaml
+
+from .study import load_study, plot_sweep, wing_sweep
+
+#: where the figure studies live (configs/figures/figNN.yaml)
+FIGURE_DIR = Path(__file__).resolve().parents[1] / "configs" / "figures"
+
+
+def figure_files(only: list[int] | None = None, directory: Path = FIGURE_DIR) -> list[Path]:
+    """The figure study files, optionally only the figure numbers in ``only``."""
+    files = sorted(directory.glob("fig*.yaml"))
+    if only:
+        files = [f for f in files if int(f.stem[3:]) in set(only)]
+    return files
+
+
+def make_figures(out: str | Path, only: list[int] | None = None, **kw) -> list[Path]:
+    """Run every figure study into ``out`` (figNN.csv + figNN.png); returns the PNG paths.
+
+    Figures that share a sweep (Figs. 2/3, 4/5, ...) compute it once.
+    """
+    out = Path(out)
+    done: dict[str, Path] = {}
+    pngs = []
+    for path in figure_files(only):
+        study = load_study(path)
+        csv = out / f"{study.name}.csv"
+        key = yaml.safe_dump([study.base, [[list(k) if isinstance(k, tuple) else k, v]
+                                           for k, v in study.params]], sort_keys=True)
+        if key in done:
+            out.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(done[key], csv)
+            import pandas as pd
+
+            df = pd.read_csv(csv)
+        else:
+            df = wing_sweep(study.base, study.params, csv, **kw)
+            done[key] = csv
+        png = out / f"{study.name}.png"
+        plot_sweep(df, png, title=study.title, **study.plot)
+        pngs.append(png)
+    return pngs

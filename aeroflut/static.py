@@ -1,0 +1,320 @@
+"""Static aeroelastic response to a rigid angle of attack (MODEL.md section 6, "D^ Y = B").
+
+The wing is held at a rigid angle of attack ``alpha`` in the streamwise plane, i.e.
+``alpha_n = alpha / cos(Lambda)`` in the normal section, at free-stream speed V
+(``q_n = rho (V cos Lambda)^2 / 2``). The static strip loads (MODEL.md section 4) with the
+rigid angle added to the twist,
+
+    L = q_n c 2 pi [alpha_n + theta - tan L h_y + b (1/2 - a) tan L theta_y]
+    T = (1/2 + a) b L - pi q_n b^3 tan L theta_y,
+
+turn the divergence operator ``Y' = A(q_n) Y`` (`divergence.static_operator`) into the
+forced system ``Y' = A(q_n) Y + f``; ``f`` sits in the equilibrium rows
+(``N' = -L_rigid``, ``T' = -T_rigid``) and is the theta column of `aero.static_load_rows`
+times ``alpha_n`` (a rigid ``alpha_n`` acts like a uniform theta).
+
+Exact solution, no mesh: with ``Z = [Y~; 1]`` the system is homogeneous,
+``Z' = [[A~, f~], [0, 0]] Z``, with root displacements 0, tip forces 0 and last entry 1
+(it is constant, so it is imposed at the tip). The solution is written in the same scaled
+exponential basis as the determinant (`determinant._schur_path`: growing invariant block
+referred to the tip, moderate and decaying ones to the root), so every factor is bounded
+by one and the answer stays exact for stiff transverse shear (R -> 0+) as well as R = 1000.
+The boundary-condition matrix of that basis is the one whose determinant vanishes at
+divergence; the response is finite below it and grows like ``1 / (1 - q_n / q_nD)`` near it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from scipy.linalg import expm
+
+from .aero import static_load_rows
+from .determinant import _schur_path
+from .divergence import divergence, static_operator
+from .errors import ConfigError, SolverError
+from .wing import Wing
+
+#: condition number of the boundary-condition matrix above which it counts as singular
+COND_SINGULAR = 1e13
+
+#: units of the spanwise arrays and totals (CSV header, JSON)
+UNITS = {
+    "eta": "-",
+    "y": "m",
+    "h": "m",
+    "theta": "rad",
+    "lift": "N/m",
+    "torque": "N m/m",
+    "shear_force": "N",
+    "bending_moment": "N m",
+    "twisting_moment": "N m",
+    "lift_total": "N",
+    "rigid_lift": "N",
+    "root_bending_moment": "N m",
+    "root_torque": "N m",
+    "lift_effectiveness": "-",
+    "tip_deflection": "m",
+    "tip_twist": "rad",
+}
+
+_SPAN = ("eta", "y", "h", "theta", "lift", "torque", "shear_force", "bending_moment",
+         "twisting_moment")
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    """Static aeroelastic response of `static_response` (MODEL.md section 6).
+
+    Flight condition:
+      speed : free-stream speed V [m/s];  alpha : streamwise rigid angle of attack [rad]
+      alpha_n : normal-section angle alpha / cos(Lambda) [rad]
+      dynamic_pressure : q = rho V^2 / 2 [Pa];  normal_dynamic_pressure : q_n [Pa]
+    Along the span (arrays of len(eta)):
+      eta : y / l [-];  y : [m] along the reference axis
+      h : plunge of the pitch axis, up positive [m];  theta : elastic twist, nose-up [rad]
+      lift : total lift per unit span (rigid + elastic) [N/m]
+      torque : aerodynamic torque per unit span about the pitch axis, nose-up [N m/m]
+      shear_force : N(y), the lift outboard of y [N]
+      bending_moment : -M_b(y), moment of the outboard lift about y, positive up [N m]
+      twisting_moment : T(y), torque carried by the section, nose-up [N m]
+    Totals:
+      lift_total : integral of lift = N(0) [N];  rigid_lift : q_n c 2 pi alpha_n l [N]
+      root_bending_moment : integral of lift * y = -M_b(0) [N m]
+      root_torque : integral of torque = T(0) [N m]
+      lift_effectiveness : lift_total / rigid_lift [-]
+    Diagnostics:
+      divergence_speed : free-stream divergence speed [m/s] (None: none in the range)
+      condition : 2-norm condition number of the boundary-condition matrix [-]
+      n_det : determinant evaluations spent on the divergence check [-]
+      status : "ok", or "above_divergence" when V >= V_D (the linear answer is then
+        mathematically exact but not a physical equilibrium);  message : text
+    """
+
+    speed: float
+    alpha: float
+    alpha_n: float
+    dynamic_pressure: float
+    normal_dynamic_pressure: float
+    eta: np.ndarray
+    y: np.ndarray
+    h: np.ndarray
+    theta: np.ndarray
+    lift: np.ndarray
+    torque: np.ndarray
+    shear_force: np.ndarray
+    bending_moment: np.ndarray
+    twisting_moment: np.ndarray
+    lift_total: float
+    rigid_lift: float
+    root_bending_moment: float
+    root_torque: float
+    lift_effectiveness: float
+    divergence_speed: float | None
+    condition: float
+    n_det: int
+    status: str = "ok"
+    message: str = ""
+
+    @property
+    def tip_deflection(self) -> float:
+        """h at the tip [m]."""
+        return float(self.h[-1])
+
+    @property
+    def tip_twist(self) -> float:
+        """theta at the tip [rad]."""
+        return float(self.theta[-1])
+
+    def span_table(self) -> dict[str, np.ndarray]:
+        """The spanwise arrays by name (see `UNITS`)."""
+        return {k: getattr(self, k) for k in _SPAN}
+
+    def to_dict(self) -> dict:
+        return {
+            "speed": self.speed,
+            "alpha": self.alpha,
+            "alpha_deg": math.degrees(self.alpha),
+            "alpha_n": self.alpha_n,
+            "dynamic_pressure": self.dynamic_pressure,
+            "normal_dynamic_pressure": self.normal_dynamic_pressure,
+            "totals": {
+                "lift": self.lift_total,
+                "rigid_lift": self.rigid_lift,
+                "root_bending_moment": self.root_bending_moment,
+                "root_torque": self.root_torque,
+                "lift_effectiveness": self.lift_effectiveness,
+                "tip_deflection": self.tip_deflection,
+                "tip_twist": self.tip_twist,
+            },
+            "span": {k: v.tolist() for k, v in self.span_table().items()},
+            "units": dict(UNITS),
+            "divergence_speed": self.divergence_speed,
+            "status": self.status,
+            "message": self.message,
+            "condition": self.condition,
+            "n_det": self.n_det,
+        }
+
+
+def _evaluate(W, T, n1, n2, c, eta):
+    """Z(eta) = sum over blocks of W_k exp(T_k (eta - eta_k)) c_k (growing block: eta_k = 1)."""
+    n = W.shape[0]
+    G, S, D = slice(0, n1), slice(n1, n2), slice(n2, n)
+    Z = np.empty((n, len(eta)), dtype=complex)
+    for j, x in enumerate(eta):
+        z = np.zeros(n, dtype=complex)
+        if n1:
+            z += W[:, G] @ (expm(T[G, G] * (x - 1)) @ c[G])
+        if n2 > n1:
+            z += W[:, S] @ (expm(T[S, S] * x) @ c[S])
+        if n > n2:
+            z += W[:, D] @ (expm(T[D, D] * x) @ c[D])
+        Z[:, j] = z
+    return Z
+
+
+def static_response(wing: Wing, speed: float, alpha: float, *, n_points: int = 41,
+                    check_divergence: bool = True) -> StaticResult:
+    """Exact static response of the cantilever to a rigid angle of attack (MODEL.md 6).
+
+    wing : the wing;  speed : free-stream V [m/s] > 0;  alpha : streamwise rigid angle of
+    attack [rad] (alpha_n = alpha / cos(Lambda) in the normal section);
+    n_points : spanwise stations, uniform in eta [-];  check_divergence : also compute the
+    divergence speed (`aeroflut.divergence`) to flag V >= V_D.
+
+    Raises ConfigError for bad arguments and SolverError if V is (numerically) exactly the
+    divergence speed, where the static matrix is singular.
+    """
+    if not (isinstance(speed, (int, float)) and math.isfinite(speed) and speed > 0):
+        raise ConfigError("speed", speed, "must be a finite number > 0 m/s")
+    if not (isinstance(alpha, (int, float)) and math.isfinite(alpha)
+            and abs(alpha) < math.pi / 2):
+        raise ConfigError("alpha", alpha, "must be a finite angle in (-pi/2, pi/2) rad")
+    if isinstance(n_points, bool) or not isinstance(n_points, int) or n_points < 2:
+        raise ConfigError("n_points", n_points, "must be an integer >= 2")
+    speed, alpha = float(speed), float(alpha)
+    cosl = math.cos(wing.sweep)
+    alpha_n = alpha / cosl
+    q = 0.5 * wing.density * speed**2
+    qn = q * cosl**2
+    l = wing.semispan
+
+    op = static_operator(wing)
+    n, nd = op.A0.shape[0], op.n_disp
+    rows = static_load_rows(wing.semichord, wing.elastic_axis, wing.sweep)  # (2, 4) per q_n
+    # rigid loads [L, T] per unit span [N/m, N m/m]; forcing N' = -L, T' = -T in SI
+    rigid = qn * rows[:, 1] * alpha_n
+    f = np.zeros(n)
+    f[nd : nd + 2] = -rigid
+    # augmented homogeneous system Z = [Y~; 1] (nondimensional: f~ = l S^-1 f)
+    Aaug = np.zeros((n + 1, n + 1))
+    Aaug[:n, :n] = op.matrix(qn)
+    Aaug[:n, n] = l * f / op.scale
+    # boundary rows of the scaled basis: root displacements, tip forces and tip Z_n = 1
+    _, (W, T, n1, n2, M) = _schur_path(Aaug, nd)
+    condition = float(np.linalg.cond(M))
+    if not condition < COND_SINGULAR:
+        raise SolverError(f"the static matrix is singular at V = {speed:g} m/s "
+                          f"(cond {condition:.3g}): this is the divergence speed")
+    rhs = np.zeros(n + 1)
+    rhs[-1] = 1.0
+    c = np.linalg.solve(M, rhs)
+
+    eta = np.linspace(0.0, 1.0, n_points)
+    Y = _evaluate(W, T, n1, n2, c, eta)[:n].real  # Y~ (n, n_points)
+    w = op.observe @ Y  # [h, theta, h_y, theta_y] in SI
+    forces = op.scale[nd:, None] * Y[nd:]  # N, T, M_b (, B_w) in SI
+    loads = qn * rows @ w + rigid[:, None]  # [L, T] per unit span, rigid part included
+    rigid_lift = float(rigid[0] * l)
+
+    vd, n_det, status, message = None, 0, "ok", ""
+    if check_divergence:
+        div = divergence(wing)
+        vd, n_det = div.speed, div.n_det
+        if vd is None:
+            message = f"no divergence ({div.message}); the response is subcritical"
+        elif speed >= vd:
+            status = "above_divergence"
+            message = (f"V = {speed:g} m/s is at or above the divergence speed "
+                       f"{vd:.4f} m/s: the linear static response is not a physical "
+                       "equilibrium")
+        else:
+            message = f"subcritical: V / V_D = {speed / vd:.4f} (V_D = {vd:.4f} m/s)"
+
+    return StaticResult(
+        speed=speed,
+        alpha=alpha,
+        alpha_n=alpha_n,
+        dynamic_pressure=q,
+        normal_dynamic_pressure=qn,
+        eta=eta,
+        y=eta * l,
+        h=w[0],
+        theta=w[1],
+        lift=loads[0],
+        torque=loads[1],
+        shear_force=forces[0],
+        bending_moment=-forces[2],
+        twisting_moment=forces[1],
+        lift_total=float(forces[0, 0]),
+        rigid_lift=rigid_lift,
+        root_bending_moment=float(-forces[2, 0]),
+        root_torque=float(forces[1, 0]),
+        lift_effectiveness=float(forces[0, 0] / rigid_lift) if rigid_lift else 1.0,
+        divergence_speed=vd,
+        condition=condition,
+        n_det=n_det,
+        status=status,
+        message=message,
+    )
+
+
+def write_csv(result: StaticResult, path: str | Path) -> None:
+    """The spanwise distributions as CSV, units in the column names."""
+    import pandas as pd
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    table = {f"{k} [{UNITS[k]}]": v for k, v in result.span_table().items()}
+    pd.DataFrame(table).to_csv(path, index=False)
+
+
+def plot(result: StaticResult, path: str | Path, *, title: str | None = None) -> None:
+    """Deflection, twist and lift along the span (PNG)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig, axes = plt.subplots(3, 1, figsize=(7, 8), sharex=True)
+    rigid = result.rigid_lift / result.y[-1]
+    panels = (
+        (result.h * 1e3, "plunge h [mm]", None),
+        (np.degrees(result.theta), "twist θ [deg]", None),
+        (result.lift, "lift per unit span [N/m]", rigid),
+    )
+    for ax, (v, label, ref) in zip(axes, panels, strict=True):
+        ax.plot(result.eta, v, color="C0", lw=2, label="elastic wing")
+        if ref is not None:
+            ax.axhline(ref, color="0.4", ls="--", lw=1, label="rigid wing")
+            ax.legend(loc="best", fontsize=9)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    axes[-1].set_xlabel("span station η = y / l [-]")
+    head = title or (f"Static response: V = {result.speed:g} m/s, "
+                     f"α = {math.degrees(result.alpha):g} deg")
+    sub = (f"lift {result.lift_total:.5g} N, effectiveness {result.lift_effectiveness:.4f}, "
+           f"root moment {result.root_bending_moment:.5g} N m, "
+           f"torque {result.root_torque:.5g} N m")
+    if result.status != "ok":
+        sub += "\nWARNING: at or above the divergence speed (not a physical equilibrium)"
+    fig.suptitle(f"{head}\n{sub}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

@@ -1,0 +1,203 @@
+"""Parametric studies of wings: sweeps of flutter and divergence, study files, their plots.
+
+The physics-aware layer over the generic `aeroflut.sweep` machinery: `evaluate_wing` turns
+one config into one CSV row, `wing_sweep` runs a grid, a *study* (YAML) names a base wing,
+overrides, the sweep and the plot.
+
+CSV columns of a wing sweep (units):
+
+    flutter_speed [m/s] free stream   flutter_frequency [rad/s]   reduced_frequency [-]
+    lambda_F = V_F/(b omega_h) [-]    Omega_F = omega_F/omega_h [-]   flutter_mode [-]
+    divergence_speed [m/s] free stream   lambda_div = Qn^(1/2)/cos(Lambda) [-]
+    status: ok | no_flutter | no_divergence | error;  message: the reason
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .config import read_yaml, wing_from_dict
+from .divergence import divergence
+from .errors import ConfigError
+from .flutter import flutter
+from .sweep import apply_point, param_name, parse_values, run_sweep
+
+#: output columns of a wing sweep, in order (units in the module docstring)
+WING_COLUMNS = (
+    "flutter_speed", "flutter_frequency", "reduced_frequency", "lambda_F", "Omega_F",
+    "flutter_mode", "divergence_speed", "lambda_div", "status", "message",
+)
+
+#: axis labels of the outputs, in the paper's symbols with units
+LABELS = {
+    "flutter_speed": "flutter speed $V_F$ [m/s]",
+    "flutter_frequency": r"flutter frequency $\omega_F$ [rad/s]",
+    "reduced_frequency": "reduced frequency $k_F$ [-]",
+    "lambda_F": r"flutter speed parameter $\lambda_F = V_F/(b\,\omega_h)$ [-]",
+    "Omega_F": r"flutter frequency parameter $\Omega_F = \omega_F/\omega_h$ [-]",
+    "divergence_speed": "divergence speed $V_D$ [m/s]",
+    "lambda_div": r"divergence parameter $\lambda_{div} = Q_n^{1/2}/\cos\Lambda$ [-]",
+    "R": "transverse shear flexibility $R = E/G'$ [-]",
+    "sweep": r"sweep angle $\Lambda$ [deg]",
+    "x0": r"pitch axis position $\bar{x}_0 = x_0/b$ [-]",
+    "AR": "aspect ratio AR = 2l/c [-]",
+    "density": r"air density $\rho$ [kg/m$^3$]",
+}
+
+
+def evaluate_wing(config: dict) -> dict[str, Any]:
+    """One sweep point: flutter and divergence of the wing described by ``config``."""
+    wing = wing_from_dict(config)
+    fr = flutter(wing)
+    dr = divergence(wing)
+    row: dict[str, Any] = dict.fromkeys(WING_COLUMNS[:-2])
+    messages = []
+    if fr.flutter is not None:
+        f = fr.flutter
+        row.update(flutter_speed=f.speed, flutter_frequency=f.frequency,
+                   reduced_frequency=f.reduced_frequency, lambda_F=f.lambda_F,
+                   Omega_F=f.Omega_F, flutter_mode=f.mode + 1)
+    else:
+        messages.append(fr.message)
+    if dr.speed is not None:
+        row.update(divergence_speed=dr.speed, lambda_div=dr.lambda_div)
+    else:
+        messages.append(dr.message)
+    row["status"] = ("no_flutter" if fr.flutter is None
+                     else "no_divergence" if dr.speed is None else "ok")
+    row["message"] = "; ".join(m for m in messages if m)
+    return row
+
+
+def wing_sweep(base: dict, params: list[tuple[Any, list]], out: str | Path, **kw):
+    """Flutter and divergence over the grid of ``params`` (see `aeroflut.sweep.run_sweep`)."""
+    return run_sweep(base, params, evaluate_wing, out, columns=WING_COLUMNS, **kw)
+
+
+# --------------------------------------------------------------------------- plotting
+
+
+def _label(name: str) -> str:
+    return LABELS.get(name, name)
+
+
+def plot_sweep(df, path: str | Path, *, x: str, y: str | list[str], curves: str | None = None,
+               labels: dict | None = None, xlabel: str | None = None,
+               ylabel: str | list[str] | None = None, title: str | None = None,
+               legend_title: str | None = None) -> None:
+    """Outputs against the parameter ``x``, one curve per value of ``curves``.
+
+    Missing values (no flutter, no divergence, error) are gaps, never zeros.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ys = [y] if isinstance(y, str) else list(y)
+    ylabels = ylabel if isinstance(ylabel, list) else [ylabel] * len(ys)
+    fig, axes = plt.subplots(len(ys), 1, figsize=(7.2, 3.2 + 2.6 * len(ys)), squeeze=False,
+                             sharex=True)
+    groups = [(None, df)] if curves is None else list(df.groupby(curves, sort=False))
+    short = {"free": "FW", "restrained": "WR"}
+
+    def curve_label(value):
+        if isinstance(value, tuple):
+            return ", ".join(str(short.get(v, v)) for v in value)
+        return str((labels or {}).get(value, value))
+
+    markers = "osd^vx+*"
+    for ax, col, ylab in zip(axes[:, 0], ys, ylabels, strict=True):
+        for i, (value, part) in enumerate(groups):
+            part = part.sort_values(x)
+            yv = part[col].astype(float).to_numpy()
+            lab = None if value is None else curve_label(value)
+            ax.plot(part[x].astype(float), yv, marker=markers[i % len(markers)], ms=3.5,
+                    lw=1.5, label=lab)
+        ax.set_ylabel(ylab or _label(col))
+        ax.grid(alpha=0.3)
+        if curves is not None:
+            ax.legend(title=legend_title, fontsize=9, title_fontsize=9, loc="best")
+    axes[-1, 0].set_xlabel(xlabel or _label(x))
+    if title:
+        fig.suptitle(title, fontsize=11)
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+# --------------------------------------------------------------------------- studies
+
+
+@dataclass(frozen=True)
+class Study:
+    """A study file: base wing + overrides + sweep + plot (all keys documented in README).
+
+    title : caption-like title; base : path of the base wing config (relative to the
+    study file); set : {dotted key: value} overrides; sweep : [(key, values), ...];
+    plot : {x, y, curves, labels, xlabel, ylabel, legend_title}.
+    """
+
+    name: str
+    title: str
+    base: dict
+    params: list[tuple[Any, list]]
+    plot: dict = field(default_factory=dict)
+    notes: str = ""
+
+
+_PLOT_KEYS = {"x", "y", "curves", "labels", "xlabel", "ylabel", "legend_title"}
+
+
+def load_study(path: str | Path) -> Study:
+    """Read and check a study file (ConfigError on any bad key)."""
+    path = Path(path)
+    raw = read_yaml(path)
+    allowed = {"title", "base", "set", "sweep", "plot", "notes"}
+    for key in raw:
+        if key not in allowed:
+            raise ConfigError(key, raw[key], f"unknown study key; allowed: {sorted(allowed)}")
+    if "base" not in raw or "sweep" not in raw:
+        raise ConfigError("base" if "base" not in raw else "sweep", None, "missing study key")
+    base = read_yaml((path.parent / raw["base"]).resolve())
+    for key, value in (raw.get("set") or {}).items():
+        base = apply_point(base, {key: value})
+    if not isinstance(raw["sweep"], list) or not raw["sweep"]:
+        raise ConfigError("sweep", raw["sweep"], "a list of {param, values}")
+    params = []
+    for i, item in enumerate(raw["sweep"]):
+        if not isinstance(item, dict) or set(item) != {"param", "values"}:
+            raise ConfigError(f"sweep.{i}", item, "must be {param: KEY, values: SPEC}")
+        key = tuple(item["param"]) if isinstance(item["param"], list) else item["param"]
+        params.append((key, parse_values(item["values"], name=f"sweep.{i}.values")))
+    plot = raw.get("plot") or {}
+    for key in plot:
+        if key not in _PLOT_KEYS:
+            raise ConfigError(f"plot.{key}", plot[key], f"allowed: {sorted(_PLOT_KEYS)}")
+    names = [param_name(k) for k, _ in params]
+    plot = {"x": names[0], "y": ["flutter_speed", "divergence_speed"],
+            "curves": names[1] if len(names) > 1 else None, **plot}
+    for key in ("x", "curves"):
+        chosen = plot.get(key)
+        for c in [chosen] if isinstance(chosen, str) else (chosen or []):
+            if c not in names:
+                raise ConfigError(f"plot.{key}", c, f"must be a swept parameter: {names}")
+    ys = [plot["y"]] if isinstance(plot["y"], str) else plot["y"]
+    for y in ys:
+        if y not in WING_COLUMNS[:-2]:
+            raise ConfigError("plot.y", y, f"must be one of {list(WING_COLUMNS[:-2])}")
+    return Study(name=path.stem, title=str(raw.get("title", path.stem)), base=base,
+                 params=params, plot=plot, notes=str(raw.get("notes", "")))
+
+
+def run_study(study: Study | str | Path, out_dir: str | Path, **kw):
+    """Run a study: ``out_dir/NAME.csv`` and ``out_dir/NAME.png``; returns the table."""
+    study = load_study(study) if not isinstance(study, Study) else study
+    out_dir = Path(out_dir)
+    csv = out_dir / f"{study.name}.csv"
+    df = wing_sweep(study.base, study.params, csv, **kw)
+    plot_sweep(df, out_dir / f"{study.name}.png", title=study.title, **study.plot)
+    return df
