@@ -27,6 +27,9 @@ from .errors import SolverError
 
 #: eigenvector condition number above which the Schur path is used
 COND_MAX = 1e7
+#: |det V| of the unit eigenvectors above which cond V is certainly small (|det V| =
+#: prod sigma_i with sigma_max <= sqrt(n)): the SVD is skipped for those
+DETV_SAFE = 1e-2
 #: |Re lambda| (per unit nondimensional length) above which a block is referred to an end
 SPLIT = 2.0
 
@@ -49,8 +52,12 @@ def _eig_path_unchecked(A: np.ndarray, nd: int):
     tip = np.where(grow, 1.0, np.exp(w))
     M = np.concatenate([V[..., :nd, :] * root[..., None, :], V[..., nd:, :] * tip[..., None, :]],
                        axis=-2)
-    L = _logdet(M) - _logdet(V) + np.sum(np.where(grow, w, 0.0), axis=-1)
-    cond = np.linalg.cond(V)
+    logdet_v = _logdet(V)
+    L = _logdet(M) - logdet_v + np.sum(np.where(grow, w, 0.0), axis=-1)
+    cond = np.ones(L.shape)
+    doubt = ~(logdet_v.real > np.log(DETV_SAFE))
+    if np.any(doubt):
+        cond[doubt] = np.linalg.cond(V[doubt])
     return L, cond, (w, V, M)
 
 

@@ -14,7 +14,7 @@ from scipy.optimize import brentq
 
 def _ratio(l0: complex, l1: complex) -> complex:
     d = l0 - l1
-    return np.exp(complex(d.real, np.angle(np.exp(1j * d.imag))))
+    return np.exp(complex(min(d.real, 700.0), np.angle(np.exp(1j * d.imag))))
 
 
 def secant_log(

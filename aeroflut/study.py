@@ -103,10 +103,12 @@ def plot_sweep(df, path: str | Path, *, x: str, y: str | list[str], curves: str 
     groups = [(None, df)] if curves is None else list(df.groupby(curves, sort=False))
     short = {"free": "FW", "restrained": "WR"}
 
+    def text(v):
+        v = (labels or {}).get(v, short.get(v, v)) if isinstance(v, str) else v
+        return f"{v:g}" if isinstance(v, float) else str(v)
+
     def curve_label(value):
-        if isinstance(value, tuple):
-            return ", ".join(str(short.get(v, v)) for v in value)
-        return str((labels or {}).get(value, value))
+        return ", ".join(map(text, value)) if isinstance(value, tuple) else text(value)
 
     markers = "osd^vx+*"
     for ax, col, ylab in zip(axes[:, 0], ys, ylabels, strict=True):
@@ -122,7 +124,9 @@ def plot_sweep(df, path: str | Path, *, x: str, y: str | list[str], curves: str 
             ax.legend(title=legend_title, fontsize=9, title_fontsize=9, loc="best")
     axes[-1, 0].set_xlabel(xlabel or _label(x))
     if title:
-        fig.suptitle(title, fontsize=11)
+        import textwrap
+
+        fig.suptitle("\n".join(textwrap.wrap(title, 78)), fontsize=11)
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
