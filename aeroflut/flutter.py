@@ -16,10 +16,10 @@ import numpy as np
 
 from .aero import harmonic_load_rows
 from .determinant import Determinant, null_solution
+from .errors import SolverError
 from .modes import natural_frequencies
 from .operator import Operator, build_operator, mass_rows
-from .roots import secant_log
-from .errors import SolverError
+from .roots import secant_log, secant_log_batch
 from .wing import Wing
 
 
@@ -151,62 +151,105 @@ class _FlutterProblem:
         f = self.logdet(k, density_factor)
         return secant_log(f, guess, guess * (1 + 1e-4 + 1e-4j))
 
+    def solve_batch(self, k: float, guesses: np.ndarray, density_factor: float = 1.0,
+                    rtol: float = 1e-11):
+        """Eigenvalues p near ``guesses`` at one k, all branches in one batched call."""
+        det = Determinant(self.operator(k, density_factor))
+
+        def f(p):
+            self.n_det += p.size
+            return det(p)
+
+        g = np.asarray(guesses, dtype=complex)
+        return secant_log_batch(f, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol)
+
 
 def _omega_g(p: complex) -> tuple[float, float]:
     inv = 1 / p
     return float(inv.real**-0.5) if inv.real > 0 else np.nan, float(inv.imag / inv.real)
 
 
-def _track(prob: _FlutterProblem, mode: int, omega0: float, opts) -> Branch:
+def _predict(ks: list[float], ps: list[complex], k_new: float) -> complex:
+    """Polynomial extrapolation of p in log k through the last (up to) three points."""
+    x = np.log(ks[-3:])
+    y = np.array(ps[-3:])
+    xn = np.log(k_new)
+    pred = 0j
+    for i in range(len(x)):
+        w = np.prod([(xn - x[j]) / (x[i] - x[j]) for j in range(len(x)) if j != i])
+        pred += w * y[i]
+    return complex(pred)
+
+
+def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, float]]:
+    """Follow every in-vacuo mode as a V-g-f branch p(k), k_max -> k_min (MODEL.md 6).
+
+    All branches advance together on one adaptive k sequence (one batched determinant
+    call per corrector iteration); a step is halved when any branch's corrector strays
+    more than 5 % from its predictor, which also guards against branch switching.
+    """
     wing = prob.wing
     b, cosl = wing.semichord, np.cos(wing.sweep)
     k_max, k_min = opts.k_max, opts.k_min
-    # homotopy on air density at k_max: from the in-vacuo root to the aeroelastic one
-    p = complex(omega0**2)
+    n = len(omegas)
+    ks = [[k_max] for _ in range(n)]
+    messages = [""] * n
+    # homotopy on air density at k_max: from the in-vacuo roots to the aeroelastic ones
+    p = np.asarray(omegas, dtype=complex) ** 2
+    ok = np.ones(n, bool)
     for s in (0.25, 0.5, 0.75, 1.0):
-        p, _, ok = prob.solve(k_max, p, s)
-        if not ok:
-            empty = np.array([])
-            return Branch(mode, empty, empty, empty, empty, empty.astype(complex),
-                          complete=False,
-                          message=f"mode {mode + 1}: no aeroelastic root at k = {k_max}"), 0.0
-    ks, ps = [k_max], [p]
+        p_new, conv = prob.solve_batch(k_max, p, s)
+        p = np.where(conv, p_new, p)
+        ok &= conv
+    ps = [[complex(p[i])] for i in range(n)]
+    active = [i for i in range(n) if ok[i]]
+    for i in range(n):
+        if not ok[i]:
+            messages[i] = f"mode {i + 1}: no aeroelastic root at k = {k_max}"
+    worst = np.zeros(n)
     dlog = np.log(10) / opts.steps_per_decade
-    h = dlog
-    worst = 0.0
-    message = ""
-    while ks[-1] > k_min * (1 + 1e-12):
-        lk = np.log(ks[-1])
-        k_new = float(np.exp(max(lk - h, np.log(k_min))))
-        if len(ps) >= 2:
-            # linear predictor in log k
-            t = (np.log(k_new) - lk) / (lk - np.log(ks[-2]))
-            pred = ps[-1] + t * (ps[-1] - ps[-2])
-        else:
-            pred = ps[-1]
-        p_new, _, ok = prob.solve(k_new, pred)
-        gap = abs(p_new - pred) / abs(pred)
-        if not ok or gap > 0.1 or abs(p_new - ps[-1]) > 0.3 * abs(ps[-1]):
+    h = dlog / 2
+    k_now = k_max
+    while active and k_now > k_min * (1 + 1e-12):
+        k_new = float(np.exp(max(np.log(k_now) - h, np.log(k_min))))
+        pred = np.array([_predict(ks[i], ps[i], k_new) for i in active])
+        last = np.array([ps[i][-1] for i in active])
+        p_new, conv = prob.solve_batch(k_new, pred)
+        gap = np.abs(p_new - pred) / np.abs(pred)
+        bad = ~conv | (gap > 0.05) | (np.abs(p_new - last) > 0.3 * np.abs(last))
+        if np.any(bad):
             h /= 2
             if h < dlog / 256:
-                message = f"mode {mode + 1}: tracking stalled at k = {ks[-1]:.4g}"
-                break
+                for j in np.flatnonzero(bad):
+                    messages[active[j]] = f"mode {active[j] + 1}: tracking stalled at k = " \
+                                          f"{k_now:.4g}"
+                active = [i for j, i in enumerate(active) if not bad[j]]
+                h = dlog / 64
             continue
-        if (1 / p_new).real <= 0:
-            # omega^2 -> 0: the branch turns static (divergence-like) and V is undefined
-            break
-        worst = max(worst, gap)
-        ks.append(k_new)
-        ps.append(p_new)
-        omega, _ = _omega_g(p_new)
-        if opts.speed_max is not None and omega * b / (k_new * cosl) > 1.2 * opts.speed_max:
-            break
-        h = min(h * 1.5, dlog) if gap < 0.01 else h
-    k = np.array(ks)
-    og = np.array([_omega_g(p) for p in ps])
-    speed = og[:, 0] * b / (k * cosl)
-    return Branch(mode, k, speed, og[:, 0], og[:, 1], np.array(ps), complete=not message,
-                  message=message), worst
+        k_now = k_new
+        still = []
+        for j, i in enumerate(active):
+            if (1 / p_new[j]).real <= 0:
+                continue  # omega^2 -> 0: the branch turns static and V is undefined
+            ks[i].append(k_new)
+            ps[i].append(complex(p_new[j]))
+            worst[i] = max(worst[i], gap[j])
+            omega = _omega_g(p_new[j])[0]
+            if opts.speed_max is not None and omega * b / (k_new * cosl) > 1.2 * opts.speed_max:
+                continue
+            still.append(i)
+        active = still
+        # aim at a 1.5 % predictor gap (third-order predictor: gap ~ h^3)
+        grow = (1.5e-2 / max(float(np.max(gap)), 1e-12)) ** (1 / 3)
+        h = min(dlog, h * float(np.clip(grow, 0.5, 2.0)))
+    out = []
+    for i in range(n):
+        k = np.array(ks[i])
+        og = np.array([_omega_g(q) for q in ps[i]])
+        speed = og[:, 0] * b / (k * cosl)
+        out.append((Branch(i, k, speed, og[:, 0], og[:, 1], np.array(ps[i]),
+                           complete=not messages[i], message=messages[i]), float(worst[i])))
+    return out
 
 
 def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
@@ -292,8 +335,8 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
     branches, crossings, unrefined = [], [], []
     worst = 0.0
     b, cosl, wh = wing.semichord, np.cos(wing.sweep), wing.omega_h
-    for i, w0 in enumerate(modes.frequencies):
-        br, wst = _track(prob, i, w0, opts)
+    for br, wst in _track_branches(prob, modes.frequencies, opts):
+        i = br.mode
         branches.append(br)
         worst = max(worst, wst)
         g = br.damping

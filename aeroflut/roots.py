@@ -46,6 +46,47 @@ def secant_log(
     return p1, maxiter, False
 
 
+def secant_log_batch(
+    logf: Callable[[np.ndarray], np.ndarray],
+    p0: np.ndarray,
+    p1: np.ndarray,
+    *,
+    rtol: float = 1e-13,
+    maxiter: int = 30,
+) -> tuple[np.ndarray, np.ndarray]:
+    """`secant_log` on many independent roots at once (one batched ``logf`` call per
+    iteration, on the unconverged ones only). Returns (roots, converged)."""
+    p0 = np.array(p0, dtype=complex)
+    p1 = np.array(p1, dtype=complex)
+    l0, l1 = logf(p0), logf(p1)
+    done = np.zeros(p0.shape, bool)
+    out = p1.copy()
+    active = np.flatnonzero(~done)
+    for _ in range(maxiter):
+        d = l0[active] - l1[active]
+        with np.errstate(all="ignore"):
+            r = np.exp(np.minimum(d.real, 700.0) + 1j * np.angle(np.exp(1j * d.imag)))
+            p2 = p1[active] - (p1[active] - p0[active]) / (1 - r)
+        bad = ~np.isfinite(p2)
+        conv = ~bad & (np.abs(p2 - p1[active]) <= rtol * np.abs(p2))
+        out[active] = np.where(bad, p1[active], p2)
+        done[active[conv]] = True
+        keep = ~bad & ~conv
+        active, p2 = active[keep], p2[keep]
+        if active.size == 0:
+            break
+        p0[active], l0[active] = p1[active], l1[active]
+        p1[active] = p2
+        l1[active] = logf(p2)
+        exact = ~np.isfinite(l1[active].real) & (l1[active].real < 0)
+        out[active[exact]] = p2[exact]
+        done[active[exact]] = True
+        active = active[~exact]
+        if active.size == 0:
+            break
+    return out, done
+
+
 def real_value(logf_values: np.ndarray, reference: float) -> np.ndarray:
     """``Re f / exp(reference)`` from log values: a real function with f's sign."""
     d = np.asarray(logf_values) - reference
