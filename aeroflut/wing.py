@@ -29,7 +29,7 @@ class Analysis:
     k_min: float = 0.01
     k_max: float = 10.0
     speed_max: float | None = None
-    steps_per_decade: int = 12
+    steps_per_decade: int = 8
     lambda_div_max: float = 30.0
 
 
