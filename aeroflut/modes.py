@@ -1,9 +1,13 @@
 """Natural frequencies and in-vacuo mode shapes (MODEL.md section 6, V = 0).
 
 ``det D(omega^2)`` is real at V = 0. The search scans omega on a grid finer than the
-closest spacing of the uncoupled bending and torsion families, refines every sign change
-with Brent's method, and looks into every dip of ``|D|`` without a sign change, where a
-double (or nearly double) root could hide; it stops once ``n_modes`` roots are bracketed.
+closest spacing of the uncoupled bending and torsion families and refines every sign
+change with Brent's method. Two roots inside one grid step (or a double root) give no
+sign change, so the count is then checked by the argument principle: ``det D`` is entire
+in ``p = omega^2`` and, the problem being self-adjoint, all its zeros are real, so the
+winding of ``log det D`` around the scanned interval is the exact number of natural
+frequencies in it. On a mismatch the interval is bisected on counts until every root is
+isolated. None is missed below the reported bound ``omega_max``.
 """
 
 from __future__ import annotations
@@ -15,7 +19,7 @@ from scipy.optimize import minimize_scalar
 
 from .determinant import Determinant, null_solution
 from .operator import Operator, build_operator, mass_rows
-from .roots import bracketed_real_root, real_value
+from .roots import bracketed_real_root, count_zeros, real_value
 from .wing import Wing
 
 #: grid points per smallest uncoupled frequency spacing
@@ -82,7 +86,7 @@ def natural_frequencies(
     det = Determinant(modal_operator(wing))
     logf = lambda w: complex(det(w * w))  # noqa: E731
     roots: list[float] = []
-    w_lo = 1e-3 * wing.omega_h
+    w_start = w_lo = 1e-3 * wing.omega_h
     l_lo = logf(w_lo)
     while True:
         # next block of grid points (vectorised determinant)
@@ -100,8 +104,6 @@ def natural_frequencies(
         for i in range(len(grid) - 1):
             if va[i] == 0 or va[i] * vb[i] < 0:
                 roots.append(bracketed_real_root(logf, grid[i], grid[i + 1]))
-            elif 0 < i and L[i].real < min(L[i - 1].real, L[i + 1].real):
-                roots.extend(_dip_roots(logf, grid[i - 1], grid[i + 1], L[i].real))
         w_lo, l_lo = grid[-1], L[-1]
         done_n = omega_max is None and len(roots) >= n_modes
         if done_n or (omega_max is not None and w_lo >= omega_max):
@@ -109,6 +111,12 @@ def natural_frequencies(
         if len(roots) == 0 and w_lo > 1e4 * wing.omega_h:
             break
     roots = sorted(set(roots))
+    # the argument principle counts every root in (w_start, w_lo), close pairs included;
+    # f(omega) = det D(omega^2) is entire in omega too, with roots +-omega_n
+    f = lambda w: det(w * w)  # noqa: E731
+    total = count_zeros(f, w_start, w_lo)
+    if total != len(roots):
+        roots = _isolate(f, logf, w_start, w_lo, total)
     if omega_max is None:
         roots = roots[:n_modes]
     ok = omega_max is not None or len(roots) >= n_modes
@@ -122,14 +130,23 @@ def natural_frequencies(
     )
 
 
-def _dip_roots(logf, a: float, b: float, depth_ref: float) -> list[float]:
-    """A dip of |D| with no sign change: a double root if |D| falls by ~e^-25 there."""
-    res = minimize_scalar(lambda w: logf(w).real, bounds=(a, b), method="bounded",
-                          options={"xatol": 1e-12 * b})
-    neighbours = max(logf(a).real, logf(b).real)
-    if res.fun < neighbours - 25.0:
-        return [float(res.x), float(res.x)]
-    return []
+def _isolate(f, logf, a: float, b: float, count: int) -> list[float]:
+    """The ``count`` roots omega in (a, b), isolated by bisection on argument-principle
+    counts of ``f(omega) = det D(omega^2)``."""
+    if count <= 0:
+        return []
+    if count == 1:
+        try:
+            return [bracketed_real_root(logf, a, b)]
+        except ValueError:  # a root touching the real axis: the minimum of |D|
+            res = minimize_scalar(lambda w: logf(w).real, bounds=(a, b), method="bounded",
+                                  options={"xatol": 1e-13 * b})
+            return [float(res.x)]
+    if b - a <= 1e-12 * b:  # a multiple root
+        return [(a + b) / 2] * count
+    m = a + 0.4142135623730951 * (b - a)  # off-centre, so a symmetric pair is split
+    left = count_zeros(f, a, m)
+    return _isolate(f, logf, a, m, left) + _isolate(f, logf, m, b, count - left)
 
 
 def mode_shape(wing: Wing, omega: float, eta: np.ndarray | None = None) -> dict[str, np.ndarray]:

@@ -110,3 +110,35 @@ def bracketed_real_root(
         raise ValueError(f"no sign change in [{a}, {b}]: f(a)={ga:g}, f(b)={gb:g}")
     tol = xtol if xtol > 0 else 4 * np.finfo(float).eps * max(abs(a), abs(b))
     return brentq(g, a, b, xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=200)
+
+
+def count_zeros(
+    logf: Callable[[np.ndarray], np.ndarray],
+    a: float,
+    b: float,
+    *,
+    n: int = 48,
+    n_max: int = 4096,
+    aspect: float = 0.5,
+) -> int:
+    """Zeros of an analytic f (known by its log) inside the ellipse around [a, b].
+
+    The argument principle: the winding of f along the ellipse ``c + r cos t +
+    i (aspect r) sin t`` is counted from the phase of ``log f``; the contour is refined
+    locally (midpoints inserted) until no phase step exceeds pi/4, so no turn is missed.
+    For a self-adjoint problem all zeros are real: this is the number in (a, b).
+    """
+    c, r = (a + b) / 2, (b - a) / 2
+    z = lambda t: c + r * np.cos(t) + 1j * aspect * r * np.sin(t)  # noqa: E731
+    t = np.linspace(0, 2 * np.pi, n + 1)
+    phase = logf(z(t[:-1])).imag
+    phase = np.append(phase, phase[0])
+    while True:
+        d = np.angle(np.exp(1j * np.diff(phase)))
+        big = np.flatnonzero(np.abs(d) >= np.pi / 4)
+        if big.size == 0 or t.size >= n_max:
+            return int(round(np.sum(d) / (2 * np.pi)))
+        tm = (t[big] + t[big + 1]) / 2
+        pm = logf(z(tm)).imag
+        t = np.insert(t, big + 1, tm)
+        phase = np.insert(phase, big + 1, pm)

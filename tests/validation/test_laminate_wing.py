@@ -346,8 +346,6 @@ def test_check_unsymmetric_layup():
 # ------------------------------------------------- solver bugs seen on these wings
 
 
-@pytest.mark.xfail(strict=True, reason="modes.py: two simple roots 6 rad/s apart inside "
-                   "one 8.2 rad/s grid step give no sign change and no e^-25 dip: missed")
 def test_ply_inertia_frequencies_none_missed():
     wing = wing_from_dict(plate_raw(1.0, "restrained", a=0.0))  # ply inertia, x_alpha = 0
     det = Determinant(modal_operator(wing))
