@@ -97,16 +97,29 @@ def flutter(
     plot: Annotated[Path | None, typer.Option(help="Draw the V-g/V-f diagram (PNG).")] = None,
     modes_plot: Annotated[Path | None, typer.Option(
         "--modes-plot", help="Draw the flutter mode shape (PNG).")] = None,
+    method: Annotated[str, typer.Option(
+        help="exact (V-g tracking of the exact determinant) or pk (modal p-k).")] = "exact",
+    modes: Annotated[int | None, typer.Option(
+        "--modes", help="Modes tracked (exact) or assumed modes (pk, default 8).")] = None,
     debug: DebugOpt = False,
 ):
-    """Flutter speed and frequency (exact V-g tracking and refinement)."""
-    _flutter(config, json_out, set_, vg, plot, modes_plot, debug=debug)
+    """Flutter speed and frequency (exact V-g tracking and refinement, or modal p-k)."""
+    _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes, debug=debug)
 
 
 @command
-def _flutter(config, json_out, set_, vg, plot, modes_plot):
+def _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes):
+    if method not in ("exact", "pk"):
+        raise ConfigError("--method", method, "must be one of exact, pk")
+    if modes is not None and modes < 1:
+        raise ConfigError("--modes", modes, "must be an integer >= 1")
     wing = _load(config, set_)
-    res = run_flutter(wing)
+    if method == "pk":
+        from .pk import pk_flutter
+
+        res = pk_flutter(wing, 8 if modes is None else modes)
+    else:
+        res = run_flutter(wing, n_modes=modes)
     if vg or plot or modes_plot:
         from . import plots
 
@@ -119,8 +132,9 @@ def _flutter(config, json_out, set_, vg, plot, modes_plot):
     if json_out:
         emit_json(res.to_dict())
         return
+    how = "exact" if method == "exact" else f"modal p-k, {8 if modes is None else modes} modes"
     typer.echo(f"Flutter of {wing.name} (sweep {math.degrees(wing.sweep):g} deg, "
-               f"rho = {wing.density:g} kg/m^3, omega_h = {res.omega_h:.4f} rad/s)")
+               f"rho = {wing.density:g} kg/m^3, omega_h = {res.omega_h:.4f} rad/s; {how})")
     f = res.flutter
     if f is None:
         typer.echo(f"  no flutter: {res.message}")
@@ -249,14 +263,28 @@ def sweep(
     resume: ResumeOpt = False,
     quiet: QuietOpt = False,
     set_: SetOpt = None,
+    executor: Annotated[str, typer.Option(
+        help="process (local pool, default) or dask (an existing Dask cluster).")] = "process",
+    scheduler: Annotated[str | None, typer.Option(
+        help="Dask scheduler address for --executor dask, e.g. tcp://10.0.0.5:8786.")] = None,
     debug: DebugOpt = False,
 ):
     """Flutter and divergence over a grid of parameters (one CSV row per point)."""
-    _sweep(config, param, values, out, plot, jobs, resume, quiet, set_, debug=debug)
+    _sweep(config, param, values, out, plot, jobs, resume, quiet, set_, executor, scheduler,
+           debug=debug)
 
 
 @command
-def _sweep(config, param, values, out, plot, jobs, resume, quiet, set_):
+def _sweep(config, param, values, out, plot, jobs, resume, quiet, set_, executor, scheduler):
+    from .sweep import dask_executor
+
+    if executor == "dask":
+        if not scheduler:
+            raise ConfigError("--scheduler", scheduler, "give the scheduler address, "
+                              "e.g. tcp://HOST:8786, with --executor dask")
+        executor = dask_executor(scheduler)
+    elif executor != "process":
+        raise ConfigError("--executor", executor, "must be one of process, dask")
     from .study import plot_sweep, wing_sweep
     from .sweep import apply_point, param_name, parse_values
 
@@ -267,7 +295,8 @@ def _sweep(config, param, values, out, plot, jobs, resume, quiet, set_):
     raw = apply_point(raw, dict(map(cfg.parse_override, set_ or [])))
     cfg.wing_from_dict(raw)  # the base must be valid before any point runs
     params = [(p, parse_values(v, name=p)) for p, v in zip(param, values, strict=True)]
-    df = wing_sweep(raw, params, out, jobs=jobs, resume=resume, progress=not quiet)
+    df = wing_sweep(raw, params, out, jobs=jobs, resume=resume, progress=not quiet,
+                    executor=executor)
     if plot:
         names = [param_name(p) for p in param]
         plot_sweep(df, plot, x=names[0], y=["flutter_speed", "divergence_speed"],

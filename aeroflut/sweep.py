@@ -431,6 +431,35 @@ def process_executor(
 
 
 #: Executors by name; ``run_sweep(executor=...)`` accepts these names or an executor.
+def dask_executor(scheduler: str) -> Executor:
+    """An executor running the points on an existing Dask cluster (``tcp://HOST:PORT``).
+
+    The workers need aeroflut installed (the same version). Results stream back as
+    they finish, so CSV writing, resume and progress work as with the process pool.
+    """
+
+    def run(evaluate: Evaluate, tasks: Sequence[Task], jobs: int) -> Iterator[tuple[int, dict]]:
+        try:
+            from distributed import Client, as_completed
+        except ImportError:  # pragma: no cover - depends on the installation
+            raise ConfigError("--executor", "dask", "needs dask.distributed: "
+                              "pip install 'aeroflut[cluster]'") from None
+        try:
+            client = Client(scheduler, timeout=10)
+        except OSError as exc:
+            raise ConfigError("--scheduler", scheduler, f"cannot connect ({exc})") from None
+        with client:
+            futures = [client.submit(evaluate_point, evaluate, index, config, pure=False)
+                       for index, config in tasks]
+            try:
+                for fut in as_completed(futures):
+                    yield fut.result()
+            finally:
+                client.cancel(futures)
+
+    return run
+
+
 EXECUTORS: dict[str, Executor] = {"serial": serial_executor, "process": process_executor}
 
 
@@ -706,7 +735,7 @@ def run_sweep(
         run = executor
     else:
         raise ConfigError("executor", executor, "an executor name or function")
-    if jobs == 1:
+    if jobs == 1 and run is process_executor:
         run = serial_executor
 
     points = grid(params)

@@ -120,3 +120,25 @@ def test_study_command(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text(f"base: {GOLAND}\nsweep:\n  - {{param: R, values: '0,50'}}\nplot: {{y: zz}}\n")
     assert runner.invoke(app, ["study", str(bad), "--out", str(tmp_path)]).exit_code == 2
+
+
+def test_dask_cluster_gives_the_local_results(tmp_path):
+    """A real Dask scheduler and two worker processes on loopback: same CSV as local."""
+    distributed = pytest.importorskip("distributed")
+    args = ("--param", "R", "--values", "0,50,100")
+    local = tmp_path / "local.csv"
+    sweep(local, *args, "--jobs", "1")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  host="127.0.0.1", dashboard_address=None) as cluster:
+        remote = tmp_path / "dask.csv"
+        sweep(remote, *args, "--executor", "dask", "--scheduler", cluster.scheduler_address)
+        assert remote.read_bytes() == local.read_bytes()
+        # resume on the cluster computes only what is missing
+        lines = remote.read_text().splitlines()
+        remote.write_text("\n".join(lines[:2]) + "\n")
+        sweep(remote, *args, "--executor", "dask", "--scheduler", cluster.scheduler_address,
+              "--resume")
+        assert remote.read_bytes() == local.read_bytes()
+    bad = runner.invoke(app, ["sweep", GOLAND, *args, "--out", str(tmp_path / "x.csv"),
+                              "--executor", "dask"])
+    assert bad.exit_code == 2 and "--scheduler" in bad.stderr
