@@ -115,8 +115,11 @@ def natural_frequencies(
     # f(omega) = det D(omega^2) is entire in omega too, with roots +-omega_n
     f = lambda w: det(w * w)  # noqa: E731
     total = count_zeros(f, w_start, w_lo)
-    if total != len(roots):
-        roots = _isolate(f, logf, w_start, w_lo, total)
+    verified = total is not None and total == len(roots)
+    if total is not None and total > len(roots):
+        isolated = _isolate(f, logf, w_start, w_lo, total)
+        verified = isolated is not None
+        roots = isolated if isolated is not None else roots
     if omega_max is None:
         roots = roots[:n_modes]
     ok = omega_max is not None or len(roots) >= n_modes
@@ -126,11 +129,12 @@ def natural_frequencies(
         n_det=det.n_det,
         omega_max=float(w_lo),
         success=ok,
-        message="" if ok else f"found {len(roots)} of {n_modes} modes",
+        message=("" if ok else f"found {len(roots)} of {n_modes} modes")
+        + ("" if verified else " (root count not verified by the argument principle)"),
     )
 
 
-def _isolate(f, logf, a: float, b: float, count: int) -> list[float]:
+def _isolate(f, logf, a: float, b: float, count: int) -> list[float] | None:
     """The ``count`` roots omega in (a, b), isolated by bisection on argument-principle
     counts of ``f(omega) = det D(omega^2)``."""
     if count <= 0:
@@ -146,7 +150,10 @@ def _isolate(f, logf, a: float, b: float, count: int) -> list[float]:
         return [(a + b) / 2] * count
     m = a + 0.4142135623730951 * (b - a)  # off-centre, so a symmetric pair is split
     left = count_zeros(f, a, m)
-    return _isolate(f, logf, a, m, left) + _isolate(f, logf, m, b, count - left)
+    if left is None:
+        return None
+    lo, hi = _isolate(f, logf, a, m, left), _isolate(f, logf, m, b, count - left)
+    return None if lo is None or hi is None else lo + hi
 
 
 def mode_shape(wing: Wing, omega: float, eta: np.ndarray | None = None) -> dict[str, np.ndarray]:

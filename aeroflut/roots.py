@@ -120,13 +120,15 @@ def count_zeros(
     n: int = 48,
     n_max: int = 4096,
     aspect: float = 0.5,
-) -> int:
+) -> int | None:
     """Zeros of an analytic f (known by its log) inside the ellipse around [a, b].
 
     The argument principle: the winding of f along the ellipse ``c + r cos t +
     i (aspect r) sin t`` is counted from the phase of ``log f``; the contour is refined
     locally (midpoints inserted) until no phase step exceeds pi/4, so no turn is missed.
     For a self-adjoint problem all zeros are real: this is the number in (a, b).
+    None when the phase cannot be resolved with ``n_max`` points (e.g. a huge analytic
+    factor exp(lambda l) winding fast): the count is then unknown, not zero.
     """
     c, r = (a + b) / 2, (b - a) / 2
     z = lambda t: c + r * np.cos(t) + 1j * aspect * r * np.sin(t)  # noqa: E731
@@ -136,8 +138,10 @@ def count_zeros(
     while True:
         d = np.angle(np.exp(1j * np.diff(phase)))
         big = np.flatnonzero(np.abs(d) >= np.pi / 4)
-        if big.size == 0 or t.size >= n_max:
+        if big.size == 0:
             return int(round(np.sum(d) / (2 * np.pi)))
+        if t.size >= n_max:
+            return None
         tm = (t[big] + t[big + 1]) / 2
         pm = logf(z(tm)).imag
         t = np.insert(t, big + 1, tm)

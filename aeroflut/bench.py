@@ -1,0 +1,206 @@
+"""Cost benchmark of the exact flutter solver and of the modal p-k baseline.
+
+``python -m aeroflut.bench [--short] [--json]`` prints one row per case:
+
+    case | method | points | ms/point | det/point | ms/det | point/det | error [%] | vs exact
+
+* ms/point : median wall time of one flutter solution [ms]
+* det/point : determinant evaluations per flutter solution (``FlutterResult.n_det``; for
+  p-k only the natural-frequency search evaluates determinants)
+* ms/det : median time of one ``determinant.log_det`` on the case's operator at its
+  flutter point, measured in the same run [ms]
+* point/det : ms/point / ms/det, the cost of a flutter point in determinant evaluations
+  (compare with det/point: the rest is overhead)
+* error [%] : flutter speed against the exact solver (0 for the exact rows)
+* vs exact : time per point relative to the exact solver on the same case, same run
+
+The p-k rows use the smallest number of modes N for which the p-k flutter speed is
+within `PK_TOLERANCE` of the exact one ("equal accuracy"). Timings use
+``time.perf_counter`` after a warm-up run, medians of 5 repeats (``--short``: one run,
+warmed up once, and a 20-point sweep instead of 500). The case table `CASES` is
+shared with the tests (tests/unit/test_bench.py).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .config import load_config
+from .determinant import log_det
+from .flutter import _FlutterProblem, flutter
+from .pk import pk_flutter
+from .wing import Wing
+
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
+#: relative flutter-speed error at which p-k counts as "as accurate as" the exact solver
+PK_TOLERANCE = 1e-3
+#: mode counts tried, in order, to reach PK_TOLERANCE
+PK_MODES = (2, 3, 4, 5, 6, 8, 10, 12)
+
+
+@dataclass(frozen=True)
+class Case:
+    """One benchmark case.
+
+    name : label; config : file in configs/; overrides : ``KEY=VALUE`` items (as ``--set``);
+    sweep : for a parametric sweep, (dotted key, full-run values, short-run values);
+    pk : also time the p-k method at equal accuracy
+    """
+
+    name: str
+    config: str
+    overrides: tuple[str, ...] = ()
+    sweep: tuple[str, tuple[float, ...], tuple[float, ...]] | None = None
+    pk: bool = False
+
+    def wing(self, extra: dict | None = None) -> Wing:
+        items = [*self.overrides, *(f"{k}={v!r}" for k, v in (extra or {}).items())]
+        return load_config(CONFIGS / self.config, items)
+
+
+def _values(n: int) -> tuple[float, ...]:
+    return tuple(float(x) for x in np.geomspace(0.1, 1000.0, n))
+
+
+#: the benchmark cases (shared with tests/unit/test_bench.py)
+CASES: list[Case] = [
+    Case("Goland FW", "goland.yaml", pk=True),
+    Case("Goland WR", "goland.yaml", ("structure.warping=restrained",), pk=True),
+    Case("WR shear R=100, sweep 30", "goland_wr_shear.yaml", ("geometry.sweep=30",), pk=True),
+    Case("R sweep (WR shear)", "goland_wr_shear.yaml",
+         sweep=("structure.shear.R", _values(500), _values(20))),
+]
+
+#: the table's columns, in order
+COLUMNS = ("case", "method", "points", "ms/point", "det/point", "ms/det", "point/det",
+           "error [%]", "vs exact")
+
+
+def _timed(fn, repeats: int, warm_up: bool = True):
+    """(median wall time [s], last result) of ``fn()``, after one warm-up call."""
+    if warm_up:
+        fn()
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times), out
+
+
+def det_time(wing: Wing, k: float, omega: float, *, calls: int = 20, repeats: int = 15) -> float:
+    """Median time of one `determinant.log_det` on the flutter operator at (k, omega) [s]."""
+    op = _FlutterProblem(wing).operator(k)
+    A = op.matrix(omega**2)
+    log_det(A, op.n_disp)  # warm-up
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        for _ in range(calls):
+            log_det(A, op.n_disp)
+        times.append((time.perf_counter() - t0) / calls)
+    return statistics.median(times)
+
+
+def _row(case, method, points, t_point, n_det, t_det, error, t_exact) -> dict:
+    return {
+        "case": case, "method": method, "points": int(points), "ms/point": 1e3 * t_point,
+        "det/point": float(n_det), "ms/det": 1e3 * t_det, "point/det": t_point / t_det,
+        "error [%]": 100 * error, "vs exact": t_point / t_exact,
+    }
+
+
+def _single(case: Case, repeats: int) -> list[dict]:
+    wing = case.wing()
+    warm = repeats > 1  # a short run is warmed up once, in `run`
+    t_exact, res = _timed(lambda: flutter(wing), repeats, warm)
+    f = res.flutter
+    t_det = det_time(wing, f.reduced_frequency, f.frequency, repeats=max(3, 3 * repeats))
+    rows = [_row(case.name, "exact", 1, t_exact, res.n_det, t_det, 0.0, t_exact)]
+    if case.pk:
+        for n in PK_MODES:
+            pk = pk_flutter(wing, n)
+            err = abs(pk.flutter.speed / f.speed - 1) if pk.flutter else math.inf
+            if err <= PK_TOLERANCE:
+                break
+        t_pk, pk = _timed(lambda n=n: pk_flutter(wing, n), repeats, warm_up=False)
+        err = pk.flutter.speed / f.speed - 1
+        rows.append(_row(case.name, f"p-k N={n}", 1, t_pk, pk.n_det, t_det, err, t_exact))
+    return rows
+
+
+def _sweep(case: Case, short: bool) -> list[dict]:
+    key, full, few = case.sweep
+    values = few if short else full
+    wings = [case.wing({key: v}) for v in values]
+    if not short:
+        flutter(wings[0])  # warm-up
+    times, dets = [], []
+    ref = None
+    for w in wings:
+        t0 = time.perf_counter()
+        res = flutter(w)
+        times.append(time.perf_counter() - t0)
+        dets.append(res.n_det)
+        if ref is None and res.flutter is not None:
+            ref = (w, res.flutter)
+    w, f = ref
+    t_det = det_time(w, f.reduced_frequency, f.frequency)
+    t_point = statistics.median(times)
+    return [_row(f"{case.name}, {len(values)} pts", "exact", len(values), t_point,
+                 statistics.mean(dets), t_det, 0.0, t_point)]
+
+
+def run(short: bool = False, cases: list[Case] | None = None) -> list[dict]:
+    """Measure every case; returns the table rows (dicts keyed by `COLUMNS`)."""
+    repeats = 1 if short else 5
+    cases = CASES if cases is None else cases
+    if short:  # one warm-up of both solvers (imports, caches) for the whole run
+        wing = cases[0].wing()
+        flutter(wing)
+        pk_flutter(wing, 2)
+    rows: list[dict] = []
+    for case in cases:
+        rows += _sweep(case, short) if case.sweep else _single(case, repeats)
+    return rows
+
+
+def format_table(rows: list[dict]) -> str:
+    """The rows as an aligned text table."""
+    fmt = {"points": "{:d}", "ms/point": "{:.1f}", "det/point": "{:.0f}", "ms/det": "{:.4f}",
+           "point/det": "{:.0f}", "error [%]": "{:.2e}", "vs exact": "{:.3f}"}
+    cells = [[fmt.get(c, "{}").format(r[c]) for c in COLUMNS] for r in rows]
+    widths = [max(len(c), *(len(x[i]) for x in cells)) for i, c in enumerate(COLUMNS)]
+    def line(xs):
+        pairs = enumerate(zip(xs, widths, strict=True))
+        return "  ".join(x.ljust(w) if i < 2 else x.rjust(w) for i, (x, w) in pairs)
+
+    return "\n".join([line(COLUMNS), line(["-" * w for w in widths]), *map(line, cells)])
+
+
+def main(argv: list[str] | None = None) -> list[dict]:
+    parser = argparse.ArgumentParser(prog="python -m aeroflut.bench", description=__doc__
+                                     .split("\n")[0])
+    parser.add_argument("--short", action="store_true", help="one repeat, a 20-point sweep")
+    parser.add_argument("--json", action="store_true", help="print the rows as JSON")
+    args = parser.parse_args(argv)
+    rows = run(short=args.short)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+    else:
+        print(format_table(rows))
+    sys.stdout.flush()
+    return rows
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,486 @@
+"""Modal p-k flutter (MSC Nastran SOL 145 "PK" style): an independent check of `flutter`.
+
+The wing is reduced to its first N exact in-vacuo modes (Rayleigh-Ritz on the exact
+eigenfunctions of the same continuous model, MODEL.md sections 3-6), and the strip loads
+of MODEL.md section 4 are projected on them. With modal coordinates q and mode shapes
+``w_j = [h_j, theta_j, h_j,y, theta_j,y]`` (SI) along the span:
+
+    M_ij = int_0^l [m h_i h_j - S_a (h_i th_j + th_i h_j) + I_a th_i th_j] dy
+    K    = diag(omega_i^2 M_ii)          (exact modes: M is diagonal up to round-off)
+    Q_ij(k) = int_0^l [h_i, th_i] . (Ma(k) @ w_j) dy     (virtual work of the loads)
+
+where ``[L, T] = omega^2 Ma(k) @ w`` (`aero.harmonic_load_rows`). Harmonic motion at
+``k = omega b / V_n`` (``V_n = V cos Lambda``) then satisfies the exact solver's equation
+projected on the modes, ``(K - omega^2 (M + Q(k))) q = 0``.
+
+p-k formulation (Rodden & Johnson, MSC Nastran Aeroelastic Analysis User's Guide, sec. 2.6;
+Hassig, J. Aircraft 8 (1971) 885): the harmonic aerodynamic force
+``F(k) = omega^2 Q(k) = F_R + i F_I`` is used for motion ``q e^{pt}`` with its imaginary part
+written as a damping, ``i F_I -> (p / omega) F_I`` (exact for ``p = i omega``):
+
+    [p^2 M - (p / omega) F_I(k) + K - F_R(k)] q = 0,    k = omega b / V_n,  omega = Im p.
+
+The matrices are real, so roots come in conjugate pairs (the root with ``Im p >= 0`` is
+kept). For each speed V and each mode the reduced frequency is iterated (secant on
+``Im p(omega) - omega``) until ``omega = Im p`` to ``1e-12``. The reported damping is
+
+    g = 2 Re(p) / Im(p)   [-]   (g = 2 zeta; g > 0 unstable, as in `flutter`),
+
+which, like the exact solver's required structural damping, vanishes exactly at flutter
+(the p-k equation at ``p = i omega`` is the harmonic one). Away from g = 0 the two
+dampings differ in meaning (true transient decay here, required damping there).
+
+Branches are followed in V (increasing) by eigenvector correlation: at each speed the
+candidate roots are assigned to the previous speed's eigenvectors by maximising the
+modal assurance criterion ``MAC = |a^H b|^2 / (|a|^2 |b|^2)`` (Hungarian assignment); a
+step whose worst MAC is below `MAC_MIN` (or that does not converge) is halved. The worst
+accepted MAC is reported (`PKResult.worst_mac`; ``worst_step = 1 - worst_mac``). A
+branch ends where its reduced frequency falls below ``analysis.k_min``, where its root
+turns real (a static, overdamped pair) or where ``omega = Im p`` stops having a solution
+(a fold of the p-k iteration in V). Every sign change of g is refined by Brent's method
+on g(V) of that branch, each g from the root continued from the last accepted speed.
+
+Default speeds (`default_speeds`): geometric, over the speeds at which the exact solver
+follows the first branch (``omega_1 b / (k cos Lambda)``, k from ``k_max`` to ``k_min``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from scipy.optimize import brentq, linear_sum_assignment
+
+from .aero import harmonic_load_rows
+from .determinant import COND_MAX, _eig_path, null_solution
+from .errors import ConfigError, SolverError
+from .flutter import Branch, FlutterPoint, FlutterResult
+from .modes import modal_operator, natural_frequencies
+from .wing import Wing
+
+#: Gauss-Legendre points along the span for the generalized matrices (exact modes are smooth)
+N_QUAD = 64
+#: a speed step is halved while the worst eigenvector correlation is below this [-]
+MAC_MIN = 0.8
+#: default speeds per decade of the p-k sweep (steps are halved where doubtful)
+POINTS_PER_DECADE = 12
+#: at most this many halvings of one speed step
+MAX_HALVINGS = 10
+#: relative tolerance of the reduced-frequency iteration omega = Im p [-]
+K_RTOL = 1e-12
+#: a root with Im p below this fraction of the first natural frequency is real (static)
+REAL_ROOT = 1e-7
+
+
+@dataclass(frozen=True, eq=False)
+class ModalModel:
+    """The wing reduced to its first N exact in-vacuo modes (generalized matrices).
+
+    frequencies : natural frequencies omega_i [rad/s] (N,)
+    mass : generalized mass M (N, N); modes are scaled to ``M_ii = 1`` [kg m^2 / q^2]
+    stiffness : generalized stiffness ``K = diag(omega_i^2 M_ii)`` (N, N)
+    y, weights : quadrature nodes and weights along the span [m]
+    shapes : (N, 4, n_quad) ``[h, theta, h_y, theta_y]`` of each mode at the nodes (SI)
+    orthogonality : ``max |M_ij| / sqrt(M_ii M_jj)``, i != j [-] (0 for exact modes)
+    n_det : determinant evaluations spent on the natural frequencies [-]
+    """
+
+    frequencies: np.ndarray
+    mass: np.ndarray
+    stiffness: np.ndarray
+    y: np.ndarray
+    weights: np.ndarray
+    shapes: np.ndarray
+    orthogonality: float
+    n_det: int
+    semichord: float
+    elastic_axis: float
+    sweep: float
+    density: float
+    # shape integrals: aero[r, c, i, j] = int u_r,i w_c,j dy with u = [h, theta]
+    _projection: np.ndarray = field(repr=False)
+
+    @property
+    def n_modes(self) -> int:
+        return len(self.frequencies)
+
+    def aero_mass(self, k: float | np.ndarray) -> np.ndarray:
+        """Generalized aerodynamic mass Q(k) (..., N, N) [kg m^2 / q^2]: the modal harmonic
+        force is ``omega^2 Q(k) q`` (MODEL.md section 4 projected on the modes)."""
+        k = np.asarray(k, dtype=float)
+        rows = harmonic_load_rows(k.ravel(), self.semichord, self.elastic_axis, self.sweep,
+                                  self.density)  # (2, 4, n_k)
+        rows = np.broadcast_to(rows.reshape(2, 4, -1), (2, 4, k.size))
+        Q = np.einsum("rcm,rcij->mij", rows, self._projection)
+        return Q.reshape(*k.shape, self.n_modes, self.n_modes)
+
+
+def _mode_states(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
+    """The null solution Y~(eta) (n, len(eta)) at a root of det D, vectorised over eta.
+
+    Same scaled-exponential basis as `determinant.log_det` (each growing exponential
+    referred to the tip, each decaying one to the root, so no factor exceeds one) and the
+    same null vector (smallest singular vector of the boundary matrix) as
+    `determinant.null_solution`, which it equals up to a constant factor; falls back to it
+    where the eigenvectors are ill-conditioned (its Schur path).
+    """
+    _, cond, (w, V, M) = _eig_path(np.asarray(A, dtype=complex), n_disp)
+    if not cond < COND_MAX:
+        return null_solution(A, n_disp, eta)
+    c = np.linalg.svd(M)[2][-1].conj()
+    end = np.where(w.real > 0, 1.0, 0.0)
+    E = np.exp(w[None, :] * (np.asarray(eta, dtype=float)[:, None] - end[None, :]))
+    return V @ (c[None, :] * E).T
+
+
+def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD) -> ModalModel:
+    """The first ``n_modes`` exact in-vacuo modes and the generalized M, K, Q(k).
+
+    Mode shapes are the exact null solutions of the cantilever determinant at the natural
+    frequencies (`modes.natural_frequencies`), evaluated at ``n_quad`` Gauss-Legendre
+    points; each is made real (its phase is arbitrary) and scaled to unit generalized mass.
+    """
+    modes = natural_frequencies(wing, n_modes)
+    if not modes.success:
+        raise SolverError(f"p-k: natural frequencies failed: {modes.message}")
+    omega = np.array(modes.frequencies[:n_modes])
+    x, wq = np.polynomial.legendre.leggauss(n_quad)
+    eta = (x + 1) / 2
+    l = wing.semispan
+    y, weights = l * eta, l * wq / 2
+    op = modal_operator(wing)
+    b = wing.semichord
+    shapes = np.empty((len(omega), 4, n_quad))
+    for i, w in enumerate(omega):
+        s = op.observe @ _mode_states(op.matrix(w * w), op.n_disp, eta)
+        # the mode is real up to a complex factor: divide by the largest displacement entry
+        disp = np.concatenate([s[0], s[1] * b])
+        s = s / disp[np.argmax(np.abs(disp))]
+        if max(np.abs(s[0].imag).max(), b * np.abs(s[1].imag).max()) > 1e-6:
+            raise SolverError(f"p-k: in-vacuo mode {i + 1} is not real (not a mode?)")
+        shapes[i] = s.real
+    m, sa, ia = wing.mass, wing.static_moment, wing.pitch_inertia
+    h, th = shapes[:, 0], shapes[:, 1]
+    integ = lambda f, g: np.einsum("iq,jq,q->ij", f, g, weights)  # noqa: E731
+    M = m * integ(h, h) - sa * (integ(h, th) + integ(th, h)) + ia * integ(th, th)
+    scale = 1 / np.sqrt(np.diag(M))
+    shapes = shapes * scale[:, None, None]
+    M = M * np.outer(scale, scale)
+    d = np.sqrt(np.diag(M))
+    off = np.abs(M / np.outer(d, d) - np.eye(len(omega)))
+    K = np.diag(omega**2 * np.diag(M))
+    u = shapes[:, :2]  # [h, theta] (N, 2, nq): the virtual displacements
+    proj = np.einsum("irq,jcq,q->rcij", u, shapes, weights)
+    return ModalModel(
+        frequencies=omega, mass=M, stiffness=K, y=y, weights=weights, shapes=shapes,
+        orthogonality=float(off.max()), n_det=modes.n_det, semichord=b,
+        elastic_axis=wing.elastic_axis, sweep=wing.sweep, density=wing.density,
+        _projection=proj)
+
+
+@dataclass(frozen=True)
+class PKResult(FlutterResult):
+    """`FlutterResult` of the p-k method, with its diagnostics.
+
+    Branch damping is ``g = 2 Re p / Im p`` and ``Branch.eigenvalue`` the p-k root p [1/s]
+    (see the module docstring; the exact solver stores ``omega^2/(1 + i g)`` there). n_det
+    counts only the natural-frequency search (p-k itself evaluates no determinant).
+
+    n_modes : modes in the basis [-]; worst_mac : worst eigenvector correlation between
+    accepted speeds [-] (``worst_step = 1 - worst_mac``); orthogonality : largest normalised
+    off-diagonal generalized mass [-]; n_eig : eigenvalue problems solved [-];
+    speeds : the speeds evaluated along the branches [m/s]
+    """
+
+    n_modes: int = 0
+    worst_mac: float = 1.0
+    orthogonality: float = 0.0
+    n_eig: int = 0
+    speeds: np.ndarray = field(default_factory=lambda: np.array([]), repr=False,
+                               compare=False)
+
+    def to_dict(self) -> dict:
+        d = super().to_dict()
+        d.update(method="pk", n_modes=self.n_modes, worst_mac=self.worst_mac,
+                 orthogonality=self.orthogonality, n_eig=self.n_eig)
+        return d
+
+
+class _PKProblem:
+    """The p-k roots of one modal model, counting the eigenvalue problems solved."""
+
+    def __init__(self, model: ModalModel, wing: Wing):
+        self.model = model
+        self.b = wing.semichord
+        self.cosl = np.cos(wing.sweep)
+        self.n = model.n_modes
+        self.minv = np.linalg.inv(model.mass)
+        self.minv_k = self.minv @ model.stiffness
+        self.floor = REAL_ROOT * model.frequencies[0]
+        self.n_eig = 0
+
+    def roots(self, vn: float, omega: np.ndarray, refs: np.ndarray, which: np.ndarray):
+        """One root per mode of ``which``, aerodynamics frozen at ``omega`` [rad/s] (m,).
+
+        ``refs`` (N, N): columns = every branch's eigenvector at the previous speed; in each
+        eigenproblem the roots with ``Im p >= 0`` are assigned to them (Hungarian, MAC).
+        Returns p (m,) [1/s], q (m, N) (unit norm), mac (m,) [-].
+        """
+        n, m = self.n, len(which)
+        Q = self.model.aero_mass(omega * self.b / vn)  # (m, N, N)
+        fr = (omega[:, None, None] ** 2 * Q).real  # F_R
+        fi = (omega[:, None, None] * Q).imag  # F_I / omega
+        A = np.zeros((m, 2 * n, 2 * n))
+        A[:, :n, n:] = np.eye(n)
+        A[:, n:, :n] = self.minv @ fr - self.minv_k
+        A[:, n:, n:] = self.minv @ fi
+        lam, X = np.linalg.eig(A)
+        self.n_eig += m
+        p = np.empty(m, dtype=complex)
+        q = np.empty((m, n), dtype=complex)
+        mac = np.empty(m)
+        rn = refs / np.linalg.norm(refs, axis=0)
+        for j in range(m):
+            cand = np.flatnonzero(lam[j].imag >= 0)
+            v = X[j, :n][:, cand]
+            v = v / np.linalg.norm(v, axis=0)
+            C = np.abs(rn.conj().T @ v) ** 2  # (N refs, n_cand), n_cand >= N
+            rows, cols = linear_sum_assignment(C, maximize=True)
+            c = cols[which[j]]  # rows is arange(N)
+            p[j], q[j], mac[j] = lam[j, cand[c]], v[:, c], C[which[j], c]
+        return p, q, mac
+
+    def solve(self, V: float, guess: np.ndarray, refs: np.ndarray, which: np.ndarray,
+              maxiter: int = 20):
+        """Iterate ``omega = Im p`` (secant) for the modes ``which`` at speed V [m/s].
+
+        Returns p (m,) [1/s], q (m, N), mac (m,), converged (m,), real (m,) (a static
+        root: ``Im p`` below the floor).
+        """
+        vn = V * self.cosl
+        m = len(which)
+        om = np.maximum(np.asarray(guess, dtype=float), self.floor)
+        p = np.full(m, np.nan + 0j)
+        q = np.zeros((m, self.n), dtype=complex)
+        mac = np.zeros(m)
+        conv = np.zeros(m, bool)
+        real = np.zeros(m, bool)
+        om_old = np.full(m, np.nan)
+        r_old = np.full(m, np.nan)
+        todo = np.arange(m)
+        for _ in range(maxiter):
+            pj, qj, mj = self.roots(vn, om[todo], refs, which[todo])
+            p[todo], q[todo], mac[todo] = pj, qj, mj
+            r = pj.imag - om[todo]
+            rl = (pj.imag <= self.floor) & (om[todo] <= self.floor * (1 + 1e-9))
+            real[todo] = rl
+            cj = rl | (np.abs(r) <= K_RTOL * om[todo])
+            conv[todo] = cj
+            new = np.maximum(pj.imag, self.floor)  # fixed point, then secant
+            o_old, rr_old = om_old[todo], r_old[todo]
+            with np.errstate(all="ignore"):
+                sec = om[todo] - r * (om[todo] - o_old) / (r - rr_old)
+            use = np.isfinite(sec) & (sec > 0.5 * om[todo]) & (sec < 2 * om[todo])
+            new = np.where(use, np.maximum(sec, self.floor), new)
+            om_old[todo], r_old[todo] = om[todo], r
+            om[todo] = new
+            todo = todo[~cj]
+            if todo.size == 0:
+                break
+        return p, q, mac, conv, real
+
+
+def _g(p: np.ndarray) -> np.ndarray:
+    """p-k damping ``g = 2 Re p / Im p`` [-] (g > 0 unstable)."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return 2 * p.real / p.imag
+
+
+def default_speeds(wing: Wing, omega_1: float) -> np.ndarray:
+    """Speeds of the p-k sweep [m/s]: geometric over the exact solver's range of the first
+    branch, ``omega_1 b / (k cos Lambda)`` for k from ``k_max`` down to ``k_min`` (capped at
+    ``speed_max``), at `POINTS_PER_DECADE` points per decade."""
+    opts = wing.analysis
+    scale = omega_1 * wing.semichord / np.cos(wing.sweep)
+    lo, hi = scale / opts.k_max, scale / opts.k_min
+    if opts.speed_max is not None:
+        hi = min(hi, opts.speed_max)
+        lo = min(lo, hi / 10)
+    n = max(int(np.ceil(POINTS_PER_DECADE * np.log10(hi / lo))), 2) + 1
+    return np.geomspace(lo, hi, n)
+
+
+@dataclass
+class _State:
+    """The accepted p-k roots at one speed."""
+
+    speed: float  # [m/s]
+    p: np.ndarray  # (N,) roots [1/s], nan where a branch has ended
+    refs: np.ndarray  # (N, N) eigenvectors (columns) of every branch
+    active: np.ndarray  # (N,) branch still followed
+
+
+def _attempt(prob: _PKProblem, hist: list[_State], v_try: float, k_min: float):
+    """Solve every active branch at v_try from the last accepted state (linear predictor
+    in V). Returns the new state (branches below k_min or static ended), the worst MAC,
+    the modes that are doubtful (MAC < MAC_MIN or a frequency jump > 30 %), those whose
+    omega = Im p iteration did not converge, and those that turned static."""
+    last = hist[-1]
+    which = np.flatnonzero(last.active)
+    om = last.p[which].imag
+    guess = om
+    if len(hist) >= 2:
+        prev = hist[-2].p[which].imag
+        slope = (om - prev) / (last.speed - hist[-2].speed)
+        guess = np.clip(om + slope * (v_try - last.speed), 0.5 * om, 2 * om)
+    p, q, mac, conv, real = prob.solve(v_try, guess, last.refs, which)
+    k = p.imag * prob.b / (v_try * prob.cosl)
+    ends = real | (k < k_min)
+    lost = ~ends & ~conv
+    bad = ~ends & conv & ((mac < MAC_MIN) | (np.abs(p.imag - om) > 0.3 * om))
+    p_all = last.p.copy()
+    p_all[which] = np.where(real | ~conv | (p.imag <= prob.floor), np.nan, p)
+    refs = last.refs.copy()
+    refs[:, which] = q.T
+    active = last.active.copy()
+    active[which[ends]] = False
+    worst = float(mac[~ends].min()) if np.any(~ends) else 1.0
+    return _State(v_try, p_all, refs, active), worst, which[bad], which[lost], which[real]
+
+
+def _track(prob: _PKProblem, speeds: np.ndarray, omega0: np.ndarray, k_min: float):
+    """Follow every branch over the (increasing) speeds; halve a step while doubtful.
+
+    A branch ends when its reduced frequency falls below k_min, its root turns real
+    (static) or the p-k iteration stops having a root (a fold of ``omega = Im p`` in V);
+    one still doubtful at the smallest step is stopped (incomplete). Returns the
+    accepted states, the worst accepted MAC and a message per mode ("" if none)."""
+    n = prob.n
+    p, q, _, conv, real = prob.solve(speeds[0], omega0, np.eye(n, dtype=complex),
+                                     np.arange(n))
+    notes = [""] * n
+    stalled = np.zeros(n, bool)
+    for j in np.flatnonzero(~conv):
+        notes[j], stalled[j] = f"mode {j + 1}: no p-k root at V = {speeds[0]:.4g} m/s", True
+    hist = [_State(float(speeds[0]), np.where(real | ~conv, np.nan, p), q.T.copy(),
+                   ~real & conv)]
+    worst = 1.0
+    for target in speeds[1:]:
+        span = target - hist[-1].speed
+        h = span
+        while hist[-1].speed < target and np.any(hist[-1].active):
+            v_try = min(hist[-1].speed + h, target)
+            state, mac, bad, lost, static = _attempt(prob, hist, v_try, k_min)
+            if (bad.size or lost.size) and h > span * 2.0**-MAX_HALVINGS:
+                h /= 2
+                continue
+            # still failing at the smallest step: that branch ends at the last speed
+            for j in bad:
+                notes[j] = f"mode {j + 1}: tracking stalled at V = {hist[-1].speed:.4g} m/s"
+                stalled[j] = True
+            for j in lost:  # the p-k equation omega = Im p has a fold there
+                notes[j] = (f"mode {j + 1}: no consistent p-k root (omega = Im p) beyond "
+                            f"V = {hist[-1].speed:.4g} m/s")
+            for j in (*bad, *lost):
+                state.active[j] = False
+                state.p[j] = np.nan
+            for j in static:
+                notes[j] = f"mode {j + 1}: root turned static (real) at V = {v_try:.4g} m/s"
+            hist.append(state)
+            worst = min(worst, mac)
+            h = min(2 * h, span)
+        if not np.any(hist[-1].active):
+            break
+    return hist, worst, notes, stalled
+
+
+def _refine(prob: _PKProblem, state: _State, mode: int, v_b: float, p_b: complex):
+    """The g = 0 speed of one branch between ``state`` (accepted) and ``v_b``: Brent's
+    method on g(V), each g from the p-k root continued from ``state``. Returns (V, p)."""
+    which = np.array([mode])
+    v_a, p_a = state.speed, state.p[mode]
+    last = {}
+
+    def g(v):
+        t = (v - v_a) / (v_b - v_a)
+        guess = np.array([(1 - t) * p_a.imag + t * p_b.imag])
+        p = prob.solve(v, guess, state.refs, which)[0][0]
+        last["v"], last["p"] = v, p
+        return float(_g(np.array([p]))[0])
+
+    v = brentq(g, v_a, v_b, xtol=1e-13 * v_b, rtol=4 * np.finfo(float).eps, maxiter=100)
+    if last.get("v") != v:
+        g(v)
+    return v, last["p"]
+
+
+def pk_flutter(wing: Wing, n_modes: int = 8, *, speeds: np.ndarray | None = None,
+               n_quad: int = N_QUAD) -> PKResult:
+    """Flutter by the modal p-k method on the first ``n_modes`` exact in-vacuo modes.
+
+    Parameters
+    ----------
+    wing : the wing; ``wing.analysis`` sets the default speeds (`default_speeds`), the
+        end of a branch (``k < k_min``) and the reported range (``speed_max``)
+    n_modes : modes in the basis [-]
+    speeds : free-stream speeds to evaluate [m/s] (positive; sorted here); a step is
+        subdivided where the tracking is doubtful
+    n_quad : Gauss-Legendre points of the span integrals [-]
+
+    Returns a `PKResult` (a `FlutterResult`): every g = 0 crossing, the lowest onset as
+    critical, and the branches along increasing V (damping ``g = 2 Re p / Im p``).
+    """
+    if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
+        raise ConfigError("n_modes", n_modes, "must be an integer >= 1")
+    model = modal_model(wing, int(n_modes), n_quad=n_quad)
+    if speeds is None:
+        speeds = default_speeds(wing, float(model.frequencies[0]))
+    speeds = np.sort(np.asarray(speeds, dtype=float).ravel())
+    if speeds.size == 0 or not np.all(np.isfinite(speeds)) or speeds[0] <= 0:
+        raise ConfigError("speeds", speeds.tolist(), "must be finite positive speeds [m/s]")
+    # branches start from the in-vacuo modes: reach a high first speed by a geometric ramp
+    lo = default_speeds(wing, float(model.frequencies[0]))[0]
+    n_ramp = int(np.ceil(POINTS_PER_DECADE * np.log10(max(speeds[0] / lo, 1.0))))
+    ramp = np.geomspace(lo, speeds[0], n_ramp + 1)[:-1] if n_ramp > 1 else np.array([])
+    prob = _PKProblem(model, wing)
+    hist, worst, notes, stalled = _track(prob, np.concatenate([ramp, speeds]),
+                                         model.frequencies, wing.analysis.k_min)
+    hist = [s for s in hist if s.speed >= speeds[0]]
+    b, cosl, wh = wing.semichord, np.cos(wing.sweep), wing.omega_h
+    v = np.array([s.speed for s in hist])
+    P = np.array([s.p for s in hist]).reshape(len(hist), model.n_modes)  # (n_speeds, N)
+    branches, crossings = [], []
+    speed_max = wing.analysis.speed_max
+    for i in range(model.n_modes):
+        idx = np.flatnonzero(np.isfinite(P[:, i]))
+        p = P[idx, i]
+        g, om = _g(p), p.imag
+        branches.append(Branch(mode=i, k=om * b / (v[idx] * cosl), speed=v[idx], frequency=om,
+                               damping=g, eigenvalue=p, complete=not stalled[i],
+                               message=notes[i]))
+        for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
+            try:
+                vf, pf = _refine(prob, hist[idx[j]], i, v[idx[j + 1]], p[j + 1])
+            except ValueError:  # the continued root lost the sign change
+                notes[i] += (("; " if notes[i] else "") + f"mode {i + 1}: a g = 0 crossing "
+                             f"near V = {v[idx[j]]:.4g} m/s could not be refined")
+                continue
+            if speed_max is not None and vf > speed_max:
+                continue
+            w = float(pf.imag)
+            crossings.append(FlutterPoint(
+                speed=float(vf), normal_speed=float(vf * cosl), frequency=w,
+                reduced_frequency=float(w * b / (vf * cosl)), lambda_F=float(vf / (b * wh)),
+                Omega_F=w / wh, mode=i, onset=bool(g[j] < 0)))
+    crossings.sort(key=lambda c: c.speed)
+    onsets = [c for c in crossings if c.onset]
+    critical = onsets[0] if onsets else (crossings[0] if crossings else None)
+    msgs = [m for m in notes if m]
+    if critical is None:
+        msgs.insert(0, f"no flutter crossing for V in [{speeds[0]:.4g}, {speeds[-1]:.4g}] m/s"
+                    + (f" below {speed_max} m/s" if speed_max else ""))
+    return PKResult(
+        flutter=critical, crossings=tuple(crossings), branches=tuple(branches), omega_h=wh,
+        natural_frequencies=tuple(float(w) for w in model.frequencies), n_det=model.n_det,
+        worst_step=1 - worst, message="; ".join(msgs), wing=wing, n_modes=model.n_modes,
+        worst_mac=worst, orthogonality=model.orthogonality, n_eig=prob.n_eig, speeds=v)

@@ -1,0 +1,37 @@
+"""The benchmark's --short path runs and produces a complete table (no timing asserts)."""
+
+import math
+
+from aeroflut import bench
+
+
+def test_case_table_is_shared_and_valid():
+    names = [c.name for c in bench.CASES]
+    assert len(names) == len(set(names)) >= 4
+    assert any(c.sweep for c in bench.CASES) and any(c.pk for c in bench.CASES)
+    for case in bench.CASES:
+        assert (bench.CONFIGS / case.config).is_file()
+        if case.sweep:
+            key, full, short = case.sweep
+            assert len(full) >= 100 and len(short) == 20
+
+
+def test_short_run_prints_a_complete_table(capsys):
+    rows = bench.main(["--short"])
+    out = capsys.readouterr().out
+    header = out.splitlines()[0]
+    for col in bench.COLUMNS:
+        assert col in header
+    assert len(out.splitlines()) == len(rows) + 2
+    methods = [r["method"] for r in rows]
+    assert "exact" in methods and any(m.startswith("p-k N=") for m in methods)
+    for r in rows:
+        assert set(r) == set(bench.COLUMNS)
+        for col in bench.COLUMNS[2:]:
+            assert math.isfinite(r[col]), (r, col)
+            assert r[col] >= 0 or col == "error [%]", (r, col)
+        assert r["points"] >= 1 and r["det/point"] > 0 and r["ms/det"] > 0
+        if r["method"] != "exact":  # equal accuracy: within the p-k tolerance
+            assert abs(r["error [%]"]) <= 100 * bench.PK_TOLERANCE
+    sweep = [r for r in rows if r["points"] > 1]
+    assert sweep and sweep[0]["points"] == 20
