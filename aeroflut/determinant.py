@@ -25,11 +25,11 @@ from scipy.linalg import expm, schur, solve_sylvester
 
 from .errors import SolverError
 
-#: eigenvector condition number above which the Schur path is used
-COND_MAX = 1e7
-#: |det V| of the unit eigenvectors above which cond V is certainly small (|det V| =
-#: prod sigma_i with sigma_max <= sqrt(n)): the SVD is skipped for those
-DETV_SAFE = 1e-2
+#: the eigenvector basis is trusted unless two eigenvalues nearly coincide (relative
+#: separation below SEP_MIN: a defective or nearly defective A) or |det V| of the unit
+#: eigenvectors falls below DETV_MIN; otherwise the Schur path is used
+SEP_MIN = 1e-6
+DETV_MIN = 1e-12
 #: |Re lambda| (per unit nondimensional length) above which a block is referred to an end
 SPLIT = 2.0
 
@@ -54,11 +54,12 @@ def _eig_path_unchecked(A: np.ndarray, nd: int):
                        axis=-2)
     logdet_v = _logdet(V)
     L = _logdet(M) - logdet_v + np.sum(np.where(grow, w, 0.0), axis=-1)
-    cond = np.ones(L.shape)
-    doubt = ~(logdet_v.real > np.log(DETV_SAFE))
-    if np.any(doubt):
-        cond[doubt] = np.linalg.cond(V[doubt])
-    return L, cond, (w, V, M)
+    n = w.shape[-1]
+    gaps = np.abs(w[..., :, None] - w[..., None, :]) + np.where(np.eye(n, dtype=bool),
+                                                                   np.inf, 0.0)
+    sep = np.min(gaps, axis=(-2, -1)) / (1 + np.max(np.abs(w), axis=-1))
+    trusted = (sep > SEP_MIN) & (logdet_v.real > np.log(DETV_MIN)) & np.isfinite(L)
+    return L, trusted, (w, V, M)
 
 
 def _schur_blocks(A: np.ndarray):
@@ -107,8 +108,8 @@ def log_det(A: np.ndarray, n_disp: int) -> np.ndarray:
     A = np.asarray(A)
     if not np.all(np.isfinite(A)):
         raise SolverError("the ODE operator has non-finite entries")
-    L, cond, _ = _eig_path(A, n_disp)
-    bad = ~(cond < COND_MAX)
+    L, trusted, _ = _eig_path(A, n_disp)
+    bad = ~trusted
     if np.any(bad):
         flat_A = A.reshape(-1, *A.shape[-2:])
         flat_L = L.reshape(-1).copy()
@@ -121,15 +122,24 @@ def log_det(A: np.ndarray, n_disp: int) -> np.ndarray:
 def null_solution(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
     """The nontrivial solution Y~(eta) (n, len(eta)) at a root of det D (mode shape).
 
-    Normalised so that its largest displacement entry is one; computed with the same
-    scaled basis as `log_det` (the smallest singular vector of M).
+    The null vector of the same scaled basis as `log_det` (smallest singular vector of M),
+    evaluated at every eta at once on the eigenvector path; with ill-conditioned
+    eigenvectors the Schur blocks are used. Defined up to a constant factor.
     """
-    W, T, n1, n2, M = _schur_path(np.asarray(A, dtype=complex), n_disp)[1]
+    A = np.asarray(A, dtype=complex)
+    eta = np.asarray(eta, dtype=float)
+    _, trusted, (w, V, M) = _eig_path(A, n_disp)
+    if trusted:
+        c = np.linalg.svd(M)[2][-1].conj()
+        end = np.where(w.real > 0, 1.0, 0.0)
+        E = np.exp(w[None, :] * (eta[:, None] - end[None, :]))
+        return V @ (c[None, :] * E).T
+    W, T, n1, n2, M = _schur_path(A, n_disp)[1]
     c = np.linalg.svd(M)[2][-1].conj()
     n = A.shape[0]
     G, S, D = slice(0, n1), slice(n1, n2), slice(n2, n)
     Y = np.empty((n, len(eta)), dtype=complex)
-    for j, x in enumerate(np.asarray(eta, dtype=float)):
+    for j, x in enumerate(eta):
         y = np.zeros(n, dtype=complex)
         if n1:
             y += W[:, G] @ (expm(T[G, G] * (x - 1)) @ c[G])

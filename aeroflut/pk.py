@@ -52,7 +52,7 @@ import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
 from .aero import harmonic_load_rows
-from .determinant import COND_MAX, _eig_path, null_solution
+from .determinant import null_solution
 from .errors import ConfigError, SolverError
 from .flutter import Branch, FlutterPoint, FlutterResult
 from .modes import modal_operator, natural_frequencies
@@ -115,24 +115,6 @@ class ModalModel:
         return Q.reshape(*k.shape, self.n_modes, self.n_modes)
 
 
-def _mode_states(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
-    """The null solution Y~(eta) (n, len(eta)) at a root of det D, vectorised over eta.
-
-    Same scaled-exponential basis as `determinant.log_det` (each growing exponential
-    referred to the tip, each decaying one to the root, so no factor exceeds one) and the
-    same null vector (smallest singular vector of the boundary matrix) as
-    `determinant.null_solution`, which it equals up to a constant factor; falls back to it
-    where the eigenvectors are ill-conditioned (its Schur path).
-    """
-    _, cond, (w, V, M) = _eig_path(np.asarray(A, dtype=complex), n_disp)
-    if not cond < COND_MAX:
-        return null_solution(A, n_disp, eta)
-    c = np.linalg.svd(M)[2][-1].conj()
-    end = np.where(w.real > 0, 1.0, 0.0)
-    E = np.exp(w[None, :] * (np.asarray(eta, dtype=float)[:, None] - end[None, :]))
-    return V @ (c[None, :] * E).T
-
-
 def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD) -> ModalModel:
     """The first ``n_modes`` exact in-vacuo modes and the generalized M, K, Q(k).
 
@@ -152,7 +134,7 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD) -> ModalM
     b = wing.semichord
     shapes = np.empty((len(omega), 4, n_quad))
     for i, w in enumerate(omega):
-        s = op.observe @ _mode_states(op.matrix(w * w), op.n_disp, eta)
+        s = op.observe @ null_solution(op.matrix(w * w), op.n_disp, eta)
         # the mode is real up to a complex factor: divide by the largest displacement entry
         disp = np.concatenate([s[0], s[1] * b])
         s = s / disp[np.argmax(np.abs(disp))]

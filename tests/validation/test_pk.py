@@ -10,11 +10,9 @@ import numpy as np
 import pytest
 
 import aeroflut
-from aeroflut.determinant import null_solution
 from aeroflut.errors import ConfigError
 from aeroflut.flutter import FlutterResult
-from aeroflut.modes import modal_operator
-from aeroflut.pk import PKResult, _mode_states, modal_model, pk_flutter
+from aeroflut.pk import PKResult, modal_model, pk_flutter
 from tests.helpers import CONFIGS, rel
 
 N_VALUES = (2, 4, 6, 8)
@@ -113,19 +111,6 @@ def test_generalized_aero_is_the_strip_virtual_work(goland):
                 q = np.sum((model.shapes[i, 0] * load[0] + model.shapes[i, 1] * load[1])
                            * model.weights)
                 assert Q[m, i, j] == pytest.approx(q, rel=1e-12, abs=1e-14)
-
-
-@pytest.mark.parametrize("overrides", [[], ["structure.warping=restrained",
-                                            "structure.shear.R=1e-3"]])
-def test_vectorised_mode_states_equal_null_solution(overrides):
-    wing = aeroflut.load_config(CONFIGS / "goland.yaml", overrides)
-    op = modal_operator(wing)
-    eta = np.linspace(0, 1, 9)
-    for w in aeroflut.natural_frequencies(wing, 4).frequencies:
-        A = op.matrix(w * w)
-        y1, y2 = null_solution(A, op.n_disp, eta), _mode_states(A, op.n_disp, eta)
-        i = np.unravel_index(np.argmax(np.abs(y1)), y1.shape)
-        assert np.allclose(y2 / y2[i], y1 / y1[i], rtol=0, atol=1e-10)
 
 
 def test_explicit_speeds_and_bad_arguments(goland):

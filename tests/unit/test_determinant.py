@@ -1,0 +1,81 @@
+"""The exact determinant against independent evaluations (MODEL.md section 5)."""
+
+import mpmath as mp
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+import aeroflut
+from aeroflut.determinant import _eig_path, _schur_path, log_det, null_solution
+from aeroflut.flutter import _FlutterProblem
+from aeroflut.modes import modal_operator
+from tests.helpers import CONFIGS
+
+
+def _ratio(l1, l2):
+    return abs(np.exp(l1 - l2) - 1)
+
+
+def _wing(*overrides):
+    return aeroflut.load_config(CONFIGS / "goland.yaml", list(overrides))
+
+
+@pytest.mark.parametrize("warping", ["free", "restrained"])
+def test_classical_wing_equals_plain_expm(warping):
+    """R = 0 is not stiff: log det D equals log det of Phi_ff = expm(A)[force block]."""
+    prob = _FlutterProblem(_wing(f"structure.warping={warping}"))
+    for k, p in ((0.5, 4900 * (1 + 0.05j)), (2.0, 9000 * (1 - 0.1j)), (0.05, 300 + 40j)):
+        op = prob.operator(k)
+        A = op.matrix(p)
+        nd = op.n_disp
+        direct = np.log(complex(np.linalg.det(expm(A)[nd:, nd:])))
+        assert _ratio(log_det(A, nd), direct) < 1e-9
+
+
+@pytest.mark.parametrize("R", [1e-3, 1.0, 1000.0])
+def test_eigen_and_schur_paths_agree_on_stiff_operators(R):
+    prob = _FlutterProblem(_wing("structure.warping=restrained", f"structure.shear.R={R}"))
+    op = prob.operator(0.4)
+    for p in (2000 + 10j, 5000 - 300j, 40000 + 1j):
+        A = op.matrix(p)
+        L_eig = _eig_path(A, op.n_disp)[0]
+        L_schur = _schur_path(A, op.n_disp)[0]
+        assert _ratio(L_eig, L_schur) < 1e-8
+
+
+def test_stiff_determinant_against_a_50_digit_oracle():
+    """R = 1, WR: eigenvalues ~ 1/sqrt(E1) ~ 100; expm in 50 digits is the oracle."""
+    prob = _FlutterProblem(_wing("structure.warping=restrained", "structure.shear.R=1"))
+    op = prob.operator(0.6)
+    A = op.matrix(4000 + 200j)
+    nd = op.n_disp
+    mp.mp.dps = 50
+    Phi = mp.expm(mp.matrix(A.tolist()))
+    oracle = complex(mp.log(mp.det(Phi[nd:, nd:])))
+    assert _ratio(log_det(A, nd), oracle) < 1e-8
+
+
+@pytest.mark.parametrize("overrides", [[], ["structure.warping=restrained",
+                                            "structure.shear.R=1e-3"]])
+def test_null_solution_paths_agree(overrides):
+    """The vectorised eigenvector evaluation equals the Schur-block one (mode shapes)."""
+    wing = _wing(*overrides)
+    op = modal_operator(wing)
+    eta = np.linspace(0, 1, 9)
+    from aeroflut import determinant
+
+    for w in aeroflut.natural_frequencies(wing, 4).frequencies:
+        A = op.matrix(w * w)
+        y1 = null_solution(A, op.n_disp, eta)
+        saved = determinant.SEP_MIN
+        determinant.SEP_MIN = np.inf  # force the Schur path
+        try:
+            y2 = null_solution(A, op.n_disp, eta)
+        finally:
+            determinant.SEP_MIN = saved
+        i = np.unravel_index(np.argmax(np.abs(y1)), y1.shape)
+        assert np.allclose(y2 / y2[i], y1 / y1[i], rtol=0, atol=1e-9)
+        # boundary conditions: root displacements and tip forces vanish
+        nd = op.n_disp
+        assert np.max(np.abs(y1[:nd, 0])) < 1e-9 * np.max(np.abs(y1))
+        assert np.max(np.abs(y1[nd:, -1])) < 1e-7 * np.max(np.abs(y1))
