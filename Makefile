@@ -19,6 +19,7 @@ lint:
 
 figures:
 	$(BIN)/aeroflut figures --out results/
+	$(BIN)/aeroflut study configs/studies/tailoring.yaml --out results/
 
 bench:
 	$(BIN)/python -m aeroflut.bench

@@ -6,15 +6,22 @@ The modules, in the order data flows through them (each imports only earlier one
     laminate     classical lamination theory: plies -> A, B, D -> 6x6 section C
     section      condensed sectional stiffness (bending block + shear compliance)
     wing         the frozen Wing the solvers take
+    keys         dotted keys into nested configs (--set, sweeps)
     config       YAML -> validated Wing (units, ranges, unknown keys)
     aero         Theodorsen / Barmby strip loads (harmonic and static)
     operator     the first-order ODE operator A(p) = A0 + p A1
     determinant  the exact cantilever determinant, stable for stiff A
-    roots        root finders on log-determinants
-    modes        natural frequencies (V = 0)
+    roots        root finders and zero counts on log-determinants
+    modes        natural frequencies (V = 0), none missed
     flutter      V-g-f branch tracking + exact (k, omega) refinement
     divergence   static determinant, smallest positive root
-    plots        V-g-f and mode-shape figures
+    static       subcritical static aeroelastic response (D^ Y = B)
+    pk           modal p-k baseline (assumed exact modes, NASTRAN-style)
+    plots        V-g-f and mode-shape figures of one wing
+    sweep        generic parametric sweeps (grid, CSV, resume, process/Dask pools)
+    study        wing sweeps, study files and their plots
+    figures      the paper's Figs. 2-12 as studies
+    bench        `make bench`: cost per flutter point
     cli          the `aeroflut` command (thin)
 """
 
@@ -23,6 +30,9 @@ from .divergence import DivergenceResult, divergence  # static instability
 from .errors import AeroflutError, ConfigError  # error family
 from .flutter import FlutterPoint, FlutterResult, flutter  # dynamic instability
 from .modes import ModesResult, natural_frequencies  # in-vacuo modes
+from .pk import pk_flutter  # modal p-k baseline
+from .static import StaticResult, static_response  # static aeroelastic response
+from .study import run_study, wing_sweep  # parametric studies
 from .wing import Analysis, Wing  # the model
 
 __all__ = [
@@ -33,11 +43,16 @@ __all__ = [
     "FlutterPoint",
     "FlutterResult",
     "ModesResult",
+    "StaticResult",
     "Wing",
     "divergence",
     "flutter",
     "load_config",
     "natural_frequencies",
+    "pk_flutter",
+    "run_study",
+    "static_response",
     "wing_from_dict",
+    "wing_sweep",
 ]
 __version__ = "0.1.0"
