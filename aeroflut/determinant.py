@@ -135,11 +135,16 @@ def null_solution(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
         E = np.exp(w[None, :] * (eta[:, None] - end[None, :]))
         return V @ (c[None, :] * E).T
     W, T, n1, n2, M = _schur_path(A, n_disp)[1]
-    c = np.linalg.svd(M)[2][-1].conj()
-    n = A.shape[0]
+    return block_solution(W, T, n1, n2, np.linalg.svd(M)[2][-1].conj(), eta)
+
+
+def block_solution(W, T, n1: int, n2: int, c: np.ndarray, eta: np.ndarray) -> np.ndarray:
+    """``Y(eta) = sum_k W_k expm(T_k (eta - eta_k)) c_k`` over the growing (eta_k = 1),
+    moderate and decaying (eta_k = 0) Schur blocks of `_schur_path`: every factor <= 1."""
+    n = W.shape[0]
     G, S, D = slice(0, n1), slice(n1, n2), slice(n2, n)
     Y = np.empty((n, len(eta)), dtype=complex)
-    for j, x in enumerate(eta):
+    for j, x in enumerate(np.asarray(eta, dtype=float)):
         y = np.zeros(n, dtype=complex)
         if n1:
             y += W[:, G] @ (expm(T[G, G] * (x - 1)) @ c[G])

@@ -30,10 +30,9 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from scipy.linalg import expm
 
 from .aero import static_load_rows
-from .determinant import _schur_path
+from .determinant import _schur_path, block_solution
 from .divergence import divergence, static_operator
 from .errors import ConfigError, SolverError
 from .wing import Wing
@@ -160,23 +159,6 @@ class StaticResult:
         }
 
 
-def _evaluate(W, T, n1, n2, c, eta):
-    """Z(eta) = sum over blocks of W_k exp(T_k (eta - eta_k)) c_k (growing block: eta_k = 1)."""
-    n = W.shape[0]
-    G, S, D = slice(0, n1), slice(n1, n2), slice(n2, n)
-    Z = np.empty((n, len(eta)), dtype=complex)
-    for j, x in enumerate(eta):
-        z = np.zeros(n, dtype=complex)
-        if n1:
-            z += W[:, G] @ (expm(T[G, G] * (x - 1)) @ c[G])
-        if n2 > n1:
-            z += W[:, S] @ (expm(T[S, S] * x) @ c[S])
-        if n > n2:
-            z += W[:, D] @ (expm(T[D, D] * x) @ c[D])
-        Z[:, j] = z
-    return Z
-
-
 def static_response(wing: Wing, speed: float, alpha: float, *, n_points: int = 41,
                     check_divergence: bool = True) -> StaticResult:
     """Exact static response of the cantilever to a rigid angle of attack (MODEL.md 6).
@@ -225,7 +207,7 @@ def static_response(wing: Wing, speed: float, alpha: float, *, n_points: int = 4
     c = np.linalg.solve(M, rhs)
 
     eta = np.linspace(0.0, 1.0, n_points)
-    Y = _evaluate(W, T, n1, n2, c, eta)[:n].real  # Y~ (n, n_points)
+    Y = block_solution(W, T, n1, n2, c, eta)[:n].real  # Y~ (n, n_points)
     w = op.observe @ Y  # [h, theta, h_y, theta_y] in SI
     forces = op.scale[nd:, None] * Y[nd:]  # N, T, M_b (, B_w) in SI
     loads = qn * rows @ w + rigid[:, None]  # [L, T] per unit span, rigid part included
