@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .aero import harmonic_load_rows
+from .aero import harmonic_load_rows, reduced_frequency
 from .determinant import Determinant, null_solution
 from .errors import SolverError
 from .modes import natural_frequencies
@@ -41,6 +41,16 @@ class FlutterPoint:
     Omega_F: float
     mode: int
     onset: bool = True
+
+    @classmethod
+    def at(cls, wing: Wing, speed: float, frequency: float, mode: int, onset: bool):
+        """The point of ``wing`` at free-stream speed [m/s] and frequency [rad/s]."""
+        b, cosl, wh = wing.semichord, np.cos(wing.sweep), wing.omega_h
+        return cls(speed=float(speed), normal_speed=float(speed * cosl),
+                   frequency=float(frequency),
+                   reduced_frequency=reduced_frequency(frequency, b, speed * cosl),
+                   lambda_F=float(speed / (b * wh)), Omega_F=float(frequency / wh),
+                   mode=int(mode), onset=bool(onset))
 
     @property
     def frequency_hz(self) -> float:
@@ -350,9 +360,7 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
             v = w * b / (k * cosl)
             if opts.speed_max is not None and v > opts.speed_max:
                 continue
-            crossings.append(FlutterPoint(
-                speed=v, normal_speed=v * cosl, frequency=w, reduced_frequency=k,
-                lambda_F=v / (b * wh), Omega_F=w / wh, mode=i, onset=bool(g[j] < 0)))
+            crossings.append(FlutterPoint.at(wing, v, w, i, g[j] < 0))
     crossings.sort(key=lambda c: c.speed)
     onsets = [c for c in crossings if c.onset]
     critical = onsets[0] if onsets else (crossings[0] if crossings else None)

@@ -43,7 +43,6 @@ class Operator:
     n_disp : n/2, the number of displacements (4 WR, 3 FW)
     scale : the diagonal S with Y = S Y~ [SI units of each entry]
     observe : (4, n) map Y~ -> [h, theta, h_y, theta_y] in SI ([m, rad, -, rad/m])
-    derive : (6, n) map Y~ -> the derivative block X (see `derivative_map`) in SI
     """
 
     A0: np.ndarray
@@ -51,7 +50,6 @@ class Operator:
     n_disp: int
     scale: np.ndarray
     observe: np.ndarray
-    derive: np.ndarray
 
     def matrix(self, p: complex | np.ndarray) -> np.ndarray:
         """A(p) for a scalar or an array of parameters (stacked on the leading axes)."""
@@ -159,5 +157,4 @@ def build_operator(wing: Wing, load_rows: np.ndarray) -> Operator:
         n_disp=nd,
         scale=S,
         observe=observe * S[None, :],
-        derive=G * S[None, :],
     )

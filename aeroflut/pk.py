@@ -449,11 +449,7 @@ def pk_flutter(wing: Wing, n_modes: int = 8, *, speeds: np.ndarray | None = None
                 continue
             if speed_max is not None and vf > speed_max:
                 continue
-            w = float(pf.imag)
-            crossings.append(FlutterPoint(
-                speed=float(vf), normal_speed=float(vf * cosl), frequency=w,
-                reduced_frequency=float(w * b / (vf * cosl)), lambda_F=float(vf / (b * wh)),
-                Omega_F=w / wh, mode=i, onset=bool(g[j] < 0)))
+            crossings.append(FlutterPoint.at(wing, vf, pf.imag, i, g[j] < 0))
     crossings.sort(key=lambda c: c.speed)
     onsets = [c for c in crossings if c.onset]
     critical = onsets[0] if onsets else (crossings[0] if crossings else None)

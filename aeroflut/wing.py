@@ -6,7 +6,7 @@ Angles are radians here; degrees exist only in the YAML file.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -80,7 +80,3 @@ class Wing:
     def restrained(self) -> bool:
         """True for warping restraint (WR)."""
         return self.stiffness.restrained
-
-    def with_density(self, density: float) -> Wing:
-        """The same wing in another air density [kg/m^3]."""
-        return replace(self, density=density)
