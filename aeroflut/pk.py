@@ -51,15 +51,11 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq, linear_sum_assignment
 
-from .aero import harmonic_load_rows
-from .determinant import null_solution
-from .errors import ConfigError, SolverError
+from .errors import ConfigError
 from .flutter import Branch, FlutterPoint, FlutterResult
-from .modes import modal_operator, natural_frequencies
+from .modal import N_QUAD, ModalModel, modal_model
 from .wing import Wing
 
-#: Gauss-Legendre points along the span for the generalized matrices (exact modes are smooth)
-N_QUAD = 64
 #: a speed step is halved while the worst eigenvector correlation is below this [-]
 MAC_MIN = 0.8
 #: default speeds per decade of the p-k sweep (steps are halved where doubtful)
@@ -70,94 +66,6 @@ MAX_HALVINGS = 10
 K_RTOL = 1e-12
 #: a root with Im p below this fraction of the first natural frequency is real (static)
 REAL_ROOT = 1e-7
-
-
-@dataclass(frozen=True, eq=False)
-class ModalModel:
-    """The wing reduced to its first N exact in-vacuo modes (generalized matrices).
-
-    frequencies : natural frequencies omega_i [rad/s] (N,)
-    mass : generalized mass M (N, N); modes are scaled to ``M_ii = 1`` [kg m^2 / q^2]
-    stiffness : generalized stiffness ``K = diag(omega_i^2 M_ii)`` (N, N)
-    y, weights : quadrature nodes and weights along the span [m]
-    shapes : (N, 4, n_quad) ``[h, theta, h_y, theta_y]`` of each mode at the nodes (SI)
-    orthogonality : ``max |M_ij| / sqrt(M_ii M_jj)``, i != j [-] (0 for exact modes)
-    n_det : determinant evaluations spent on the natural frequencies [-]
-    """
-
-    frequencies: np.ndarray
-    mass: np.ndarray
-    stiffness: np.ndarray
-    y: np.ndarray
-    weights: np.ndarray
-    shapes: np.ndarray
-    orthogonality: float
-    n_det: int
-    semichord: float
-    elastic_axis: float
-    sweep: float
-    density: float
-    # shape integrals: aero[r, c, i, j] = int u_r,i w_c,j dy with u = [h, theta]
-    _projection: np.ndarray = field(repr=False)
-
-    @property
-    def n_modes(self) -> int:
-        return len(self.frequencies)
-
-    def aero_mass(self, k: float | np.ndarray) -> np.ndarray:
-        """Generalized aerodynamic mass Q(k) (..., N, N) [kg m^2 / q^2]: the modal harmonic
-        force is ``omega^2 Q(k) q`` (MODEL.md section 4 projected on the modes)."""
-        k = np.asarray(k, dtype=float)
-        rows = harmonic_load_rows(k.ravel(), self.semichord, self.elastic_axis, self.sweep,
-                                  self.density)  # (2, 4, n_k)
-        rows = np.broadcast_to(rows.reshape(2, 4, -1), (2, 4, k.size))
-        Q = np.einsum("rcm,rcij->mij", rows, self._projection)
-        return Q.reshape(*k.shape, self.n_modes, self.n_modes)
-
-
-def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD) -> ModalModel:
-    """The first ``n_modes`` exact in-vacuo modes and the generalized M, K, Q(k).
-
-    Mode shapes are the exact null solutions of the cantilever determinant at the natural
-    frequencies (`modes.natural_frequencies`), evaluated at ``n_quad`` Gauss-Legendre
-    points; each is made real (its phase is arbitrary) and scaled to unit generalized mass.
-    """
-    modes = natural_frequencies(wing, n_modes)
-    if not modes.success:
-        raise SolverError(f"p-k: natural frequencies failed: {modes.message}")
-    omega = np.array(modes.frequencies[:n_modes])
-    x, wq = np.polynomial.legendre.leggauss(n_quad)
-    eta = (x + 1) / 2
-    l = wing.semispan
-    y, weights = l * eta, l * wq / 2
-    op = modal_operator(wing)
-    b = wing.semichord
-    shapes = np.empty((len(omega), 4, n_quad))
-    for i, w in enumerate(omega):
-        s = op.observe @ null_solution(op.matrix(w * w), op.n_disp, eta)
-        # the mode is real up to a complex factor: divide by the largest displacement entry
-        disp = np.concatenate([s[0], s[1] * b])
-        s = s / disp[np.argmax(np.abs(disp))]
-        if max(np.abs(s[0].imag).max(), b * np.abs(s[1].imag).max()) > 1e-6:
-            raise SolverError(f"p-k: in-vacuo mode {i + 1} is not real (not a mode?)")
-        shapes[i] = s.real
-    m, sa, ia = wing.mass, wing.static_moment, wing.pitch_inertia
-    h, th = shapes[:, 0], shapes[:, 1]
-    integ = lambda f, g: np.einsum("iq,jq,q->ij", f, g, weights)  # noqa: E731
-    M = m * integ(h, h) - sa * (integ(h, th) + integ(th, h)) + ia * integ(th, th)
-    scale = 1 / np.sqrt(np.diag(M))
-    shapes = shapes * scale[:, None, None]
-    M = M * np.outer(scale, scale)
-    d = np.sqrt(np.diag(M))
-    off = np.abs(M / np.outer(d, d) - np.eye(len(omega)))
-    K = np.diag(omega**2 * np.diag(M))
-    u = shapes[:, :2]  # [h, theta] (N, 2, nq): the virtual displacements
-    proj = np.einsum("irq,jcq,q->rcij", u, shapes, weights)
-    return ModalModel(
-        frequencies=omega, mass=M, stiffness=K, y=y, weights=weights, shapes=shapes,
-        orthogonality=float(off.max()), n_det=modes.n_det, semichord=b,
-        elastic_axis=wing.elastic_axis, sweep=wing.sweep, density=wing.density,
-        _projection=proj)
 
 
 @dataclass(frozen=True)

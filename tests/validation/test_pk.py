@@ -12,7 +12,8 @@ import pytest
 import aeroflut
 from aeroflut.errors import ConfigError
 from aeroflut.flutter import FlutterResult
-from aeroflut.pk import PKResult, modal_model, pk_flutter
+from aeroflut.modal import modal_model
+from aeroflut.pk import PKResult, pk_flutter
 from tests.helpers import CONFIGS, rel
 
 N_VALUES = (2, 4, 6, 8)
