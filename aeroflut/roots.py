@@ -58,7 +58,7 @@ def secant_log_batch(
     iteration, on the unconverged ones only). Returns (roots, converged)."""
     p0 = np.array(p0, dtype=complex)
     p1 = np.array(p1, dtype=complex)
-    l0, l1 = logf(p0), logf(p1)
+    l0, l1 = np.split(logf(np.concatenate([p0, p1])), 2)  # one batched call for both
     done = np.zeros(p0.shape, bool)
     out = p1.copy()
     active = np.flatnonzero(~done)
