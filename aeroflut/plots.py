@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from .flutter import FlutterResult, flutter_mode_shape
+from .pk import PKResult
 
 
 def _pyplot():
@@ -63,9 +64,11 @@ def plot_vg(result: FlutterResult, path: str | Path, *, title: str | None = None
     if result.flutter is not None:
         f = result.flutter
         ax_g.annotate(f"V_F = {f.speed:.2f} m/s\nω_F = {f.frequency:.2f} rad/s",
-                      (f.speed, 0), xytext=(10, 25), textcoords="offset points", fontsize=9)
+                      (f.speed, 0), xytext=(12, -38), textcoords="offset points", fontsize=9,
+                      bbox={"boxstyle": "round", "fc": "white", "ec": "0.7"})
     ax_g.axhline(0, color="0.5", lw=0.8)
-    ax_g.set_ylabel("required damping g [-]")
+    pk = isinstance(result, PKResult)
+    ax_g.set_ylabel("p-k damping g = 2 Re p / Im p [-]" if pk else "required damping g [-]")
     ax_f.set_ylabel("frequency f [Hz]")
     ax_f.set_xlabel("free-stream speed V [m/s]")
     ax_g.set_ylim(-0.5, 0.5)
@@ -73,7 +76,8 @@ def plot_vg(result: FlutterResult, path: str | Path, *, title: str | None = None
     ax_g.grid(alpha=0.3)
     ax_f.grid(alpha=0.3)
     name = result.wing.name if result.wing is not None else ""
-    fig.suptitle(title or f"V-g-f diagram, {name} (exact strip theory)")
+    how = f"modal p-k, {result.n_modes} modes" if pk else "exact strip theory"
+    fig.suptitle(title or f"V-g-f diagram, {name} ({how})")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=130)
@@ -91,8 +95,12 @@ def plot_flutter_mode(result: FlutterResult, path: str | Path) -> None:
     eta = shape["eta"]
     ax_a.plot(eta, np.abs(shape["h"]), label="|h| / ref")
     ax_a.plot(eta, np.abs(shape["theta"]) * wing.semichord, label="|θ| b / ref")
-    ax_p.plot(eta, np.degrees(np.angle(shape["h"])), label="phase of h")
-    ax_p.plot(eta, np.degrees(np.angle(shape["theta"])), label="phase of θ")
+    for key, label in (("h", "phase of h"), ("theta", "phase of θ")):
+        u = shape[key]
+        # the phase of a vanishing amplitude (the clamped root) is meaningless: a gap
+        phase = np.where(np.abs(u) > 1e-6 * np.max(np.abs(u)), np.degrees(np.angle(u)),
+                         np.nan)
+        ax_p.plot(eta, phase, label=label)
     ax_a.set_ylabel("amplitude [-]")
     ax_p.set_ylabel("phase [deg]")
     ax_p.set_xlabel("span station η = y/l [-]")
