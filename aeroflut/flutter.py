@@ -180,15 +180,19 @@ def _omega_g(p: complex) -> tuple[float, float]:
 
 
 def _predict(ks: list[float], ps: list[complex], k_new: float) -> complex:
-    """Polynomial extrapolation of p in log k through the last (up to) three points."""
+    """Polynomial extrapolation of 1/p in log k through the last (up to) three points.
+
+    ``1/p = (1 + i g)/omega^2``: the aerodynamic terms grow like powers of 1/k, and 1/p
+    (the V-g quantities themselves) varies far more gently in log k than p does.
+    """
     x = np.log(ks[-3:])
-    y = np.array(ps[-3:])
+    y = 1 / np.array(ps[-3:])
     xn = np.log(k_new)
     pred = 0j
     for i in range(len(x)):
         w = np.prod([(xn - x[j]) / (x[i] - x[j]) for j in range(len(x)) if j != i])
         pred += w * y[i]
-    return complex(pred)
+    return complex(1 / pred)
 
 
 def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, float]]:
