@@ -156,17 +156,47 @@ def block_solution(W, T, n1: int, n2: int, c: np.ndarray, eta: np.ndarray) -> np
     return Y
 
 
+#: largest |Phi| entry for which det D is taken directly from expm(A) in `log_det_direct`
+GROWTH_MAX = 1e6
+
+def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
+    """``log det D`` from ``Phi = expm(A)`` itself where A is not stiff (batched Pade).
+
+    About twice as fast as `log_det` on small stacks. Where ``Phi`` grows beyond
+    GROWTH_MAX (stiff shear, where D would lose digits or overflow) the scaled basis of
+    `log_det` is used instead, so the value is always accurate to ~1e-10 relative; the
+    final refinements of the solvers use `log_det` throughout.
+    """
+    A = np.asarray(A)
+    if not np.all(np.isfinite(A)):
+        raise SolverError("the ODE operator has non-finite entries")
+    with np.errstate(all="ignore"):
+        Phi = expm(A)
+        big = np.max(np.abs(Phi), axis=(-2, -1))
+    direct = np.isfinite(big) & (big < GROWTH_MAX)
+    L = np.empty(A.shape[:-2], dtype=complex)
+    if np.any(direct):
+        sign, logabs = np.linalg.slogdet(Phi[direct][..., n_disp:, n_disp:])
+        with np.errstate(divide="ignore"):
+            L[direct] = np.log(sign.astype(complex)) + logabs
+    if not np.all(direct):
+        L[~direct] = log_det(A[~direct], n_disp)
+    return L
+
+
 class Determinant:
     """``log det D(p)`` of one operator, counting evaluations (``n_det``).
 
     The one place determinant evaluations happen, so every solver reports its cost.
+    ``direct=True`` allows `log_det_direct` (continuation steps that need ~1e-9 only).
     """
 
-    def __init__(self, op):
+    def __init__(self, op, *, direct: bool = False):
         self.op = op
         self.n_det = 0
+        self._log_det = log_det_direct if direct else log_det
 
     def __call__(self, p: complex | np.ndarray) -> np.ndarray:
         p = np.asarray(p)
         self.n_det += max(p.size, 1)
-        return log_det(self.op.matrix(p), self.op.n_disp)
+        return self._log_det(self.op.matrix(p), self.op.n_disp)

@@ -162,9 +162,9 @@ class _FlutterProblem:
         return secant_log(f, guess, guess * (1 + 1e-4 + 1e-4j))
 
     def solve_batch(self, k: float, guesses: np.ndarray, density_factor: float = 1.0,
-                    rtol: float = 1e-9):
+                    rtol: float = 1e-7):
         """Eigenvalues p near ``guesses`` at one k, all branches in one batched call."""
-        det = Determinant(self.operator(k, density_factor))
+        det = Determinant(self.operator(k, density_factor), direct=True)
 
         def f(p):
             self.n_det += p.size

@@ -79,3 +79,17 @@ def test_null_solution_paths_agree(overrides):
         nd = op.n_disp
         assert np.max(np.abs(y1[:nd, 0])) < 1e-9 * np.max(np.abs(y1))
         assert np.max(np.abs(y1[nd:, -1])) < 1e-7 * np.max(np.abs(y1))
+
+
+@pytest.mark.parametrize("R", [0.0, 100.0, 1e-3])
+def test_direct_expm_determinant_equals_the_scaled_one(R):
+    """log_det_direct (Phi = expm(A) where it stays small) equals log_det; for stiff
+    shear (R = 1e-3, Phi ~ e^100) it falls back to the scaled basis."""
+    from aeroflut.determinant import GROWTH_MAX, log_det_direct
+
+    prob = _FlutterProblem(_wing("structure.warping=restrained", f"structure.shear.R={R}"))
+    op = prob.operator(0.3)
+    A = op.matrix(np.array([2000 + 30j, 9000 - 100j, 60000 + 5j]))
+    assert np.all(_ratio(log_det_direct(A, op.n_disp), log_det(A, op.n_disp)) < 1e-9)
+    grows = np.abs(expm(A[0])).max() > GROWTH_MAX
+    assert grows == (R == 1e-3)
