@@ -91,5 +91,6 @@ def test_direct_expm_determinant_equals_the_scaled_one(R):
     op = prob.operator(0.3)
     A = op.matrix(np.array([2000 + 30j, 9000 - 100j, 60000 + 5j]))
     assert np.all(_ratio(log_det_direct(A, op.n_disp), log_det(A, op.n_disp)) < 1e-9)
-    grows = np.abs(expm(A[0])).max() > GROWTH_MAX
+    with np.errstate(all="ignore"):
+        grows = not np.abs(expm(A[0])).max() < GROWTH_MAX  # inf or nan when it overflows
     assert grows == (R == 1e-3)
