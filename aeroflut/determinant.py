@@ -2,8 +2,9 @@
 
 For ``Y' = A Y`` on eta in [0, 1] with ``Y(0) = [0; P0]`` and tip forces zero, the
 determinant is ``det D = det Phi_ff`` with ``Phi = expm(A)``: the paper's [D] (eq. 30).
-``expm(A)`` overflows when A is stiff (small shear flexibility gives eigenvalues of size
-``1/sqrt(E1)``), so D is never formed. Instead the solution is written with *scaled
+``expm(A)`` overflows when A is stiff (a small warping stiffness gives a boundary layer with
+eigenvalues ~ l (GJ/EGamma)^(1/2); high frequencies do too), so the answers never depend on
+forming D. Instead the solution is written with *scaled
 exponentials*: each growing mode is referred to the tip, each decaying one to the root,
 
     Y(eta) = sum_j c_j v_j exp(lambda_j (eta - eta_j)),  eta_j = 1 if Re lambda_j > 0 else 0,
@@ -163,7 +164,7 @@ def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
     """``log det D`` from ``Phi = expm(A)`` itself where A is not stiff (batched Pade).
 
     About twice as fast as `log_det` on small stacks. Where ``Phi`` grows beyond
-    GROWTH_MAX (stiff shear, where D would lose digits or overflow) the scaled basis of
+    GROWTH_MAX (a stiff A, where D would lose digits or overflow) the scaled basis of
     `log_det` is used instead, so the value is always accurate to ~1e-10 relative; the
     final refinements of the solvers use `log_det` throughout.
     """

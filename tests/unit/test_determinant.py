@@ -81,16 +81,37 @@ def test_null_solution_paths_agree(overrides):
         assert np.max(np.abs(y1[nd:, -1])) < 1e-7 * np.max(np.abs(y1))
 
 
-@pytest.mark.parametrize("R", [0.0, 100.0, 1e-3])
-def test_direct_expm_determinant_equals_the_scaled_one(R):
-    """log_det_direct (Phi = expm(A) where it stays small) equals log_det; for stiff
-    shear (R = 1e-3, Phi ~ e^100) it falls back to the scaled basis."""
+@pytest.mark.parametrize("R, egamma", [(0.0, None), (100.0, None), (1.0, 1e-2)])
+def test_direct_expm_determinant_equals_the_scaled_one(R, egamma):
+    """log_det_direct (Phi = expm(A) where it stays small) equals log_det; for a stiff
+    operator (tiny warping stiffness: a boundary layer, Phi ~ e^300) it falls back to the
+    scaled basis."""
     from aeroflut.determinant import GROWTH_MAX, log_det_direct
 
-    prob = _FlutterProblem(_wing("structure.warping=restrained", f"structure.shear.R={R}"))
+    extra = [] if egamma is None else [f"structure.beam.EGamma={egamma}"]
+    prob = _FlutterProblem(_wing("structure.warping=restrained", f"structure.shear.R={R}",
+                                 *extra))
     op = prob.operator(0.3)
     A = op.matrix(np.array([2000 + 30j, 9000 - 100j, 60000 + 5j]))
     assert np.all(_ratio(log_det_direct(A, op.n_disp), log_det(A, op.n_disp)) < 1e-9)
     with np.errstate(all="ignore"):
         grows = not np.abs(expm(A[0])).max() < GROWTH_MAX  # inf or nan when it overflows
-    assert grows == (R == 1e-3)
+    assert grows == (egamma is not None)
+
+
+def test_shear_flexibility_is_a_regular_perturbation():
+    """Without rotatory inertia (MODEL.md section 3) small E1, E2 add no large eigenvalue:
+    the spectrum of A at R -> 0+ tends to the classical one (contrary to MODEL.md section
+    5's warning of large +-lambda pairs). Stiffness comes from a small warping stiffness
+    instead: lambda ~ l (GJ/EGamma)^(1/2), the boundary layer of warping restraint."""
+    from aeroflut.modes import modal_operator
+
+    def spectrum(*o):
+        op = modal_operator(_wing("structure.warping=restrained", *o))
+        return np.sort(np.abs(np.linalg.eigvals(op.matrix(2000.0))))
+
+    classical = spectrum()
+    assert np.allclose(spectrum("structure.shear.R=1e-6"), classical, rtol=1e-6)
+    assert spectrum("structure.shear.R=1000")[-1] < 10
+    stiff = spectrum("structure.beam.EGamma=1e-2")[-1]
+    assert stiff == pytest.approx(6.096 * np.sqrt(0.987e6 / 1e-2), rel=0.01)
