@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.linalg import expm, schur, solve_sylvester
 
+from ._kernels import log_det_expm
 from .errors import SolverError
 
 #: the eigenvector basis is trusted unless two eigenvalues nearly coincide (relative
@@ -158,7 +159,7 @@ def block_solution(W, T, n1: int, n2: int, c: np.ndarray, eta: np.ndarray) -> np
 
 
 #: largest |Phi| entry for which det D is taken directly from expm(A) in `log_det_direct`
-GROWTH_MAX = 1e6
+GROWTH_MAX = 1e7
 
 def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
     """``log det D`` from ``Phi = expm(A)`` itself where A is not stiff (batched Pade).
@@ -171,15 +172,19 @@ def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
     A = np.asarray(A)
     if not np.all(np.isfinite(A)):
         raise SolverError("the ODE operator has non-finite entries")
-    with np.errstate(all="ignore"):
-        Phi = expm(A)
-        big = np.max(np.abs(Phi), axis=(-2, -1))
-    direct = np.isfinite(big) & (big < GROWTH_MAX)
-    L = np.empty(A.shape[:-2], dtype=complex)
-    if np.any(direct):
-        sign, logabs = np.linalg.slogdet(Phi[direct][..., n_disp:, n_disp:])
-        with np.errstate(divide="ignore"):
-            L[direct] = np.log(sign.astype(complex)) + logabs
+    if log_det_expm is not None:  # the compiled kernel (aeroflut._kernels)
+        L, big = log_det_expm(A, n_disp)
+        direct = np.isfinite(big) & (big < GROWTH_MAX)
+    else:
+        with np.errstate(all="ignore"):
+            Phi = expm(A)
+            big = np.max(np.abs(Phi), axis=(-2, -1))
+        direct = np.isfinite(big) & (big < GROWTH_MAX)
+        L = np.empty(A.shape[:-2], dtype=complex)
+        if np.any(direct):
+            sign, logabs = np.linalg.slogdet(Phi[direct][..., n_disp:, n_disp:])
+            with np.errstate(divide="ignore"):
+                L[direct] = np.log(sign.astype(complex)) + logabs
     if not np.all(direct):
         L[~direct] = log_det(A[~direct], n_disp)
     return L

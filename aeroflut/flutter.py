@@ -18,7 +18,7 @@ from .aero import harmonic_load_rows, reduced_frequency
 from .determinant import Determinant, null_solution
 from .errors import SolverError
 from .modes import natural_frequencies
-from .operator import Operator, build_operator, mass_rows
+from .operator import Operator, OperatorFactory, mass_rows
 from .roots import secant_log, secant_log_batch
 from .wing import Wing
 
@@ -138,6 +138,7 @@ class _FlutterProblem:
         self.wing = wing
         self.n_det = 0
         self._ms = mass_rows(wing)
+        self._build = OperatorFactory(wing)
 
     def operator(self, k: float, density_factor: float = 1.0) -> Operator:
         if not (np.isfinite(k) and k > 0):
@@ -146,7 +147,7 @@ class _FlutterProblem:
         rows = self._ms + harmonic_load_rows(
             k, w.semichord, w.elastic_axis, w.sweep, w.density * density_factor
         )
-        return build_operator(w, rows)
+        return self._build(rows)
 
     def logdet(self, k: float, density_factor: float = 1.0):
         det = Determinant(self.operator(k, density_factor))

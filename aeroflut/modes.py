@@ -83,7 +83,7 @@ def natural_frequencies(
     omega_max : instead, every frequency below this bound [rad/s]
     """
     n_modes = wing.analysis.n_modes if n_modes is None else n_modes
-    det = Determinant(modal_operator(wing))
+    det = Determinant(modal_operator(wing), direct=True)
     logf = lambda w: complex(det(w * w))  # noqa: E731
     roots: list[float] = []
     w_start = w_lo = 1e-3 * wing.omega_h

@@ -124,37 +124,45 @@ def mass_rows(wing: Wing) -> np.ndarray:
     return np.array([[wing.mass, -s, 0, 0], [-s, wing.pitch_inertia, 0, 0]], dtype=float)
 
 
-def build_operator(wing: Wing, load_rows: np.ndarray) -> Operator:
-    """Assemble ``A(p) = A0 + p A1`` (MODEL.md section 5).
+class OperatorFactory:
+    """``A(p) = A0 + p A1`` of one wing for any load operator (MODEL.md section 5).
 
-    ``load_rows`` (2, 4) is the operator multiplying p in the equilibrium rows:
-    ``N' = -p (load_rows[0] @ w)``, ``T' = -p (load_rows[1] @ w)`` with
-    ``w = [h, theta, h_y, theta_y]``; e.g. `mass_rows` (+ `aero.harmonic_load_rows`) for
-    dynamics, `aero.static_load_rows` for divergence.
+    The structure (A0, the observation of ``w = [h, theta, h_y, theta_y]``) is built once;
+    the load rows enter A1 linearly, ``A1 = E @ load_rows @ observe`` (E places them in
+    the N' and T' rows), so a new k costs one small product.
     """
-    G = derivative_map(wing)
-    n = G.shape[1]
-    nd = n // 2
-    A0 = np.zeros((n, n))
-    # displacement rows: h', theta', psi' (and phi' for WR) from the structural relations
-    A0[:nd] = G[:nd]
-    # equilibrium: M_b' = N; B_w' = M_tau + M_w (WR); N', T' carry only p-terms
-    A0[nd + 2, nd] = 1.0
-    if wing.restrained:
-        A0[nd + 3] = G[4] + G[5]
-    observe = np.zeros((4, n))
-    observe[0, 0], observe[1, 1] = 1.0, 1.0
-    observe[2], observe[3] = G[0], G[1]
-    A1 = np.zeros((n, n), dtype=np.result_type(load_rows, float))
-    A1[nd : nd + 2] = -load_rows @ observe
-    S = state_scale(wing)
-    l = wing.semispan
-    # nondimensionalise: dY~/d eta = l S^-1 A S Y~
-    to_nd = lambda A: l * (A * S[None, :]) / S[:, None]  # noqa: E731
-    return Operator(
-        A0=to_nd(A0),
-        A1=to_nd(A1),
-        n_disp=nd,
-        scale=S,
-        observe=observe * S[None, :],
-    )
+
+    def __init__(self, wing: Wing):
+        G = derivative_map(wing)
+        n = G.shape[1]
+        nd = n // 2
+        A0 = np.zeros((n, n))
+        # displacement rows: h', theta', psi' (and phi' for WR) from the structural relations
+        A0[:nd] = G[:nd]
+        # equilibrium: M_b' = N; B_w' = M_tau + M_w (WR); N', T' carry only p-terms
+        A0[nd + 2, nd] = 1.0
+        if wing.restrained:
+            A0[nd + 3] = G[4] + G[5]
+        observe = np.zeros((4, n))
+        observe[0, 0], observe[1, 1] = 1.0, 1.0
+        observe[2], observe[3] = G[0], G[1]
+        S = state_scale(wing)
+        l = wing.semispan
+        # nondimensionalise: dY~/d eta = l S^-1 A S Y~
+        self.A0 = l * (A0 * S[None, :]) / S[:, None]
+        self.observe = observe * S[None, :]
+        self.E = np.zeros((n, 2))
+        self.E[nd, 0], self.E[nd + 1, 1] = -l / S[nd], -l / S[nd + 1]
+        self.n_disp, self.scale = nd, S
+
+    def __call__(self, load_rows: np.ndarray) -> Operator:
+        """The operator whose p-term is ``N' = -p load_rows[0] @ w``, ``T' = -p load_rows[1]
+        @ w``: `mass_rows` (+ `aero.harmonic_load_rows`) for dynamics,
+        `aero.static_load_rows` for divergence."""
+        return Operator(A0=self.A0, A1=self.E @ load_rows @ self.observe,
+                        n_disp=self.n_disp, scale=self.scale, observe=self.observe)
+
+
+def build_operator(wing: Wing, load_rows: np.ndarray) -> Operator:
+    """Assemble ``A(p) = A0 + p A1`` (MODEL.md section 5); see `OperatorFactory`."""
+    return OperatorFactory(wing)(load_rows)

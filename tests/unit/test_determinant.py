@@ -115,3 +115,25 @@ def test_shear_flexibility_is_a_regular_perturbation():
     assert spectrum("structure.shear.R=1000")[-1] < 10
     stiff = spectrum("structure.beam.EGamma=1e-2")[-1]
     assert stiff == pytest.approx(6.096 * np.sqrt(0.987e6 / 1e-2), rel=0.01)
+
+
+def test_compiled_kernel_equals_scipy_expm(monkeypatch):
+    """aeroflut._kernels (numba Pade-13 expm + LU) equals scipy's expm + slogdet, and the
+    library gives the same determinant without the kernel."""
+    from aeroflut import determinant
+    from aeroflut._kernels import log_det_expm
+
+    if log_det_expm is None:
+        pytest.skip("numba not installed")
+    prob = _FlutterProblem(_wing("structure.warping=restrained", "structure.shear.R=50"))
+    op = prob.operator(0.2)
+    A = op.matrix(np.array([100 + 1j, 2000 + 30j, 9000 - 100j, 60000 + 5j, 3e5 - 2e3j]))
+    L, big = log_det_expm(A, op.n_disp)
+    for i in range(A.shape[0]):
+        Phi = expm(A[i])
+        sign, logabs = np.linalg.slogdet(Phi[op.n_disp:, op.n_disp:])
+        assert _ratio(L[i], np.log(sign) + logabs) < 1e-10
+        assert big[i] == pytest.approx(np.abs(Phi).max(), rel=1e-10)
+    with_kernel = determinant.log_det_direct(A, op.n_disp)
+    monkeypatch.setattr(determinant, "log_det_expm", None)
+    assert np.all(_ratio(determinant.log_det_direct(A, op.n_disp), with_kernel) < 1e-10)
