@@ -28,10 +28,11 @@ from ._kernels import log_det_expm
 from .errors import SolverError
 
 #: the eigenvector basis is trusted unless two eigenvalues nearly coincide (relative
-#: separation below SEP_MIN: a defective or nearly defective A) or |det V| of the unit
-#: eigenvectors falls below DETV_MIN; otherwise the Schur path is used
+#: separation below SEP_MIN: a defective or nearly defective A) or, where |det V| of the
+#: unit eigenvectors falls below DETV_MIN, cond V exceeds COND_MAX; else the Schur path
 SEP_MIN = 1e-6
 DETV_MIN = 1e-12
+COND_MAX = 1e8
 #: |Re lambda| (per unit nondimensional length) above which a block is referred to an end
 SPLIT = 2.0
 
@@ -60,7 +61,11 @@ def _eig_path_unchecked(A: np.ndarray, nd: int):
     gaps = np.abs(w[..., :, None] - w[..., None, :]) + np.where(np.eye(n, dtype=bool),
                                                                    np.inf, 0.0)
     sep = np.min(gaps, axis=(-2, -1)) / (1 + np.max(np.abs(w), axis=-1))
-    trusted = (sep > SEP_MIN) & (logdet_v.real > np.log(DETV_MIN)) & np.isfinite(L)
+    trusted = (sep > SEP_MIN) & np.isfinite(L)
+    # a small |det V| may only be badly scaled eigenvectors: then ask the condition number
+    doubt = trusted & ~(logdet_v.real > np.log(DETV_MIN))
+    if np.any(doubt):
+        trusted[doubt] = np.linalg.cond(V[doubt]) < COND_MAX
     return L, trusted, (w, V, M)
 
 
