@@ -158,12 +158,17 @@ class _FlutterProblem:
 
         return f
 
+    def logdet_batch(self, k: float, p: np.ndarray) -> np.ndarray:
+        """log det D at one k for several p in one call (scaled basis, full accuracy)."""
+        self.n_det += np.size(p)
+        return Determinant(self.operator(k))(p)
+
     def solve(self, k: float, guess: complex, density_factor: float = 1.0):
         f = self.logdet(k, density_factor)
         return secant_log(f, guess, guess * (1 + 1e-4 + 1e-4j))
 
     def solve_batch(self, k: float, guesses: np.ndarray, density_factor: float = 1.0,
-                    rtol: float = 1e-7):
+                    rtol: float = 1e-6):
         """Eigenvalues p near ``guesses`` at one k, all branches in one batched call."""
         det = Determinant(self.operator(k, density_factor), direct=True)
 
@@ -180,20 +185,18 @@ def _omega_g(p: complex) -> tuple[float, float]:
     return float(inv.real**-0.5) if inv.real > 0 else np.nan, float(inv.imag / inv.real)
 
 
-def _predict(ks: list[float], ps: list[complex], k_new: float) -> complex:
+def _predict(ks: list[float], ps: np.ndarray, k_new: float) -> np.ndarray:
     """Polynomial extrapolation of 1/p in log k through the last (up to) three points.
 
-    ``1/p = (1 + i g)/omega^2``: the aerodynamic terms grow like powers of 1/k, and 1/p
-    (the V-g quantities themselves) varies far more gently in log k than p does.
+    ``ps`` (m, n_branches) are the branch values at the common ``ks``. ``1/p = (1 + i g) /
+    omega^2``: the aerodynamic terms grow like powers of 1/k, and 1/p (the V-g quantities
+    themselves) varies far more gently in log k than p does.
     """
     x = np.log(ks[-3:])
-    y = 1 / np.array(ps[-3:])
     xn = np.log(k_new)
-    pred = 0j
-    for i in range(len(x)):
-        w = np.prod([(xn - x[j]) / (x[i] - x[j]) for j in range(len(x)) if j != i])
-        pred += w * y[i]
-    return complex(1 / pred)
+    w = np.array([np.prod([(xn - x[j]) / (x[i] - x[j]) for j in range(len(x)) if j != i])
+                  for i in range(len(x))])
+    return 1 / (w @ (1 / np.asarray(ps)[-len(x):]))
 
 
 def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, float]]:
@@ -227,7 +230,9 @@ def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, f
     k_now = k_max
     while active and k_now > k_min * (1 + 1e-12):
         k_new = float(np.exp(max(np.log(k_now) - h, np.log(k_min))))
-        pred = np.array([_predict(ks[i], ps[i], k_new) for i in active])
+        # the active branches share their k history (they advance together)
+        hist = np.array([ps[i][-3:] for i in active]).T
+        pred = _predict(ks[active[0]], hist, k_new)
         last = np.array([ps[i][-1] for i in active])
         p_new, conv = prob.solve_batch(k_new, pred)
         gap = np.abs(p_new - pred) / np.abs(pred)
@@ -276,10 +281,9 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
     step = np.full(2, np.inf)
     for _ in range(25):
         k, w = x
-        L0 = prob.logdet(k)(w * w)
         dk, dw = 1e-7 * k, 1e-7 * w
+        L0, Lw = prob.logdet_batch(k, np.array([w * w, (w + dw) ** 2]))
         Lk = prob.logdet(k + dk)(w * w)
-        Lw = prob.logdet(k)((w + dw) ** 2)
         # secant derivatives of f divided by f, (f(x + dx) - f(x)) / (dx f(x)): exact
         # ratios, so a step comparable to the distance to the root stays a plain secant
         J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
