@@ -10,9 +10,11 @@ The modules, in the order data flows through them (each imports only earlier one
     config       YAML -> validated Wing (units, ranges, unknown keys)
     aero         Theodorsen / Barmby strip loads (harmonic and static)
     operator     the first-order ODE operator A(p) = A0 + p A1
+    _kernels     compiled (numba) expm + log det of small stacks, the hot loop
     determinant  the exact cantilever determinant, stable for stiff A
     roots        root finders and zero counts on log-determinants
     modes        natural frequencies (V = 0), none missed
+    modal        the exact-mode reduced model (generalized M, K, Q(k))
     flutter      V-g-f branch tracking + exact (k, omega) refinement
     divergence   static determinant, smallest positive root
     static       subcritical static aeroelastic response (D^ Y = B)
