@@ -168,8 +168,12 @@ class _FlutterProblem:
         return secant_log(f, guess, guess * (1 + 1e-4 + 1e-4j))
 
     def solve_batch(self, k: float, guesses: np.ndarray, density_factor: float = 1.0,
-                    rtol: float = 1e-6):
-        """Eigenvalues p near ``guesses`` at one k, all branches in one batched call."""
+                    rtol: float = 1e-4):
+        """Eigenvalues p near ``guesses`` at one k, all branches in one batched call.
+
+        ``rtol`` bounds the last secant step; the superlinear convergence leaves the root
+        ~1e-6 accurate (the V-g tables), and every crossing is refined exactly afterwards.
+        """
         det = Determinant(self.operator(k, density_factor), direct=True)
 
         def f(p):

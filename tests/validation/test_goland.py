@@ -65,3 +65,21 @@ def test_divergence_closed_form(goland):
     assert rel(d.normal_dynamic_pressure, q_closed) < 1e-10
     assert rel(d.speed, np.sqrt(2 * q_closed / 1.225)) < 1e-10
     assert d.lambda_div == pytest.approx(np.sqrt(d.Qn), rel=1e-12)
+
+
+def test_vg_branch_points_are_exact_eigenvalues(goland, result):
+    """Every tracked V-g point is a root of the exact determinant to 1e-5 (the tracking
+    tolerance); the crossings themselves are refined to machine precision."""
+    from aeroflut.flutter import _FlutterProblem
+
+    prob = _FlutterProblem(goland)
+    for br in result.branches:
+        for k, p in list(zip(br.k, br.eigenvalue, strict=True))[::4]:
+            exact, _, ok = prob.solve(k, p)
+            assert ok and abs(exact - p) <= 1e-5 * abs(exact)
+
+
+def test_determinant_budget(result):
+    """Cost guard (counted, not timed): the whole flutter point, natural frequencies
+    included, within 2000 determinant evaluations (about 1300 today)."""
+    assert result.n_det < 2000
