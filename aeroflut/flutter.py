@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .aero import harmonic_load_rows, reduced_frequency
-from .determinant import Determinant, null_solution
+from .determinant import Determinant, log_det, log_det_direct, null_solution
 from .errors import SolverError
 from .modes import natural_frequencies
 from .operator import Operator, OperatorFactory, mass_rows
@@ -158,10 +158,13 @@ class _FlutterProblem:
 
         return f
 
-    def logdet_batch(self, k: float, p: np.ndarray) -> np.ndarray:
-        """log det D at one k for several p in one call (scaled basis, full accuracy)."""
-        self.n_det += np.size(p)
-        return Determinant(self.operator(k))(p)
+    def logdet_points(self, ks, ps, *, precise: bool = True) -> np.ndarray:
+        """log det D at the pairs (k_i, p_i) in one batched call: the scaled basis (full
+        accuracy) if ``precise``, else the direct kernel where it applies."""
+        ops = [self.operator(k) for k in ks]
+        A = np.stack([op.A0 + p * op.A1 for op, p in zip(ops, ps, strict=True)])
+        self.n_det += len(ps)
+        return (log_det if precise else log_det_direct)(A, ops[0].n_disp)
 
     def solve(self, k: float, guess: complex, density_factor: float = 1.0):
         f = self.logdet(k, density_factor)
@@ -286,8 +289,10 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
     for _ in range(25):
         k, w = x
         dk, dw = 1e-7 * k, 1e-7 * w
-        L0, Lw = prob.logdet_batch(k, np.array([w * w, (w + dw) ** 2]))
-        Lk = prob.logdet(k + dk)(w * w)
+        # the direct kernel while far from the root, the scaled basis for the last steps
+        precise = bool(np.all(np.abs(step) <= 1e-6 * np.abs(x)))
+        L0, Lw, Lk = prob.logdet_points([k, k, k + dk], [w * w, (w + dw) ** 2, w * w],
+                                        precise=precise)
         # secant derivatives of f divided by f, (f(x + dx) - f(x)) / (dx f(x)): exact
         # ratios, so a step comparable to the distance to the root stays a plain secant
         J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
@@ -299,7 +304,7 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
         x = x + step / max(1.0, np.max(np.abs(step / x)) / 0.2)
         if not (bounds[0] <= x[0] <= bounds[1] and x[1] > 0):
             return None
-        if np.all(np.abs(step) <= 1e-13 * np.abs(x)):
+        if precise and np.all(np.abs(step) <= 1e-13 * np.abs(x)):
             return x
     return x if np.all(np.abs(step) <= 1e-10 * np.abs(x)) else None
 
