@@ -65,7 +65,9 @@ def _eig_path_unchecked(A: np.ndarray, nd: int):
     # a small |det V| may only be badly scaled eigenvectors: then ask the condition number
     doubt = trusted & ~(logdet_v.real > np.log(DETV_MIN))
     if np.any(doubt):
-        trusted[doubt] = np.linalg.cond(V[doubt]) < COND_MAX
+        cond = np.ones(np.shape(doubt))
+        cond[doubt] = np.linalg.cond(V[doubt]) if V.ndim > 2 else np.linalg.cond(V)
+        trusted = trusted & (cond < COND_MAX)
     return L, trusted, (w, V, M)
 
 
@@ -164,7 +166,7 @@ def block_solution(W, T, n1: int, n2: int, c: np.ndarray, eta: np.ndarray) -> np
 
 
 #: largest |Phi| entry for which det D is taken directly from expm(A) in `log_det_direct`
-GROWTH_MAX = 1e7
+GROWTH_MAX = 1e10
 
 def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
     """``log det D`` from ``Phi = expm(A)`` itself where A is not stiff (batched Pade).
