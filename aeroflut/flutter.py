@@ -380,11 +380,18 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
                 continue
             crossings.append(FlutterPoint.at(wing, v, w, i, g[j] < 0))
     crossings.sort(key=lambda c: c.speed)
+    # flutter is where a mode becomes unstable (g from - to +); a recovery crossing
+    # (+ to -) is listed but never reported as the flutter point
     onsets = [c for c in crossings if c.onset]
-    critical = onsets[0] if onsets else (crossings[0] if crossings else None)
+    critical = onsets[0] if onsets else None
     msgs = [br.message for br in branches if br.message] + unrefined
+    for br in branches:
+        if br.damping.size and br.damping[0] > 0:
+            # e.g. Barmby's sweep terms at high k on a forward-swept wing: a tiny g > 0
+            msgs.append(f"mode {br.mode + 1} needs g = {br.damping[0]:+.2g} already at the "
+                        f"lowest tracked speed {br.speed[0]:.3g} m/s (k = {br.k[0]:g})")
     if critical is None:
-        msgs.insert(0, f"no flutter crossing for k in [{opts.k_min}, {opts.k_max}]"
+        msgs.insert(0, f"no flutter onset for k in [{opts.k_min}, {opts.k_max}]"
                     + (f" below {opts.speed_max} m/s" if opts.speed_max else ""))
     return FlutterResult(
         flutter=critical, crossings=tuple(crossings), branches=tuple(branches),
