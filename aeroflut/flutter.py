@@ -248,8 +248,10 @@ def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, f
             h /= 2
             if h < dlog / 256:
                 for j in np.flatnonzero(bad):
-                    messages[active[j]] = f"mode {active[j] + 1}: tracking stalled at k = " \
-                                          f"{k_now:.4g}"
+                    i = active[j]
+                    v = _omega_g(ps[i][-1])[0] * b / (k_now * cosl)
+                    messages[i] = (f"mode {i + 1}: tracking stalled at k = {k_now:.4g} "
+                                   f"(V = {v:.4g} m/s)")
                 active = [i for j, i in enumerate(active) if not bad[j]]
                 h = dlog / 64
             continue
