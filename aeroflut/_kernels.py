@@ -34,9 +34,11 @@ def _matmul(a, b, out):
             out[i, j] = s
 
 
-def _solve_inplace(M, R):
-    """M X = R by Gaussian elimination with partial pivoting; X overwrites R."""
+def _eliminate(M, R):
+    """Gaussian elimination with partial pivoting, in place on M and on the right-hand
+    sides R (which may have no columns); returns the log of the row-swap sign."""
     n = M.shape[0]
+    sign = 0j
     for c in range(n):
         piv = c
         best = abs(M[c, c])
@@ -46,17 +48,28 @@ def _solve_inplace(M, R):
         if piv != c:
             for j in range(n):
                 M[c, j], M[piv, j] = M[piv, j], M[c, j]
+            for j in range(R.shape[1]):
                 R[c, j], R[piv, j] = R[piv, j], R[c, j]
+            sign += 1j * np.pi
         d = M[c, c]
+        if d == 0:
+            continue
         for r in range(c + 1, n):
             f = M[r, c] / d
             if f != 0:
                 for j in range(c, n):
                     M[r, j] -= f * M[c, j]
-                for j in range(n):
+                for j in range(R.shape[1]):
                     R[r, j] -= f * R[c, j]
+    return sign
+
+
+def _solve_inplace(M, R):
+    """M X = R; X overwrites R (M is destroyed)."""
+    _eliminate(M, R)
+    n = M.shape[0]
     for c in range(n - 1, -1, -1):
-        for j in range(n):
+        for j in range(R.shape[1]):
             s = R[c, j]
             for k in range(c + 1, n):
                 s -= M[c, k] * R[k, j]
@@ -65,27 +78,12 @@ def _solve_inplace(M, R):
 
 def _logdet_block(P, nd):
     """log det of the trailing (n - nd) block of P (LU with partial pivoting)."""
-    m = P.shape[0] - nd
     M = P[nd:, nd:].copy()
-    logd = 0j
-    for c in range(m):
-        piv = c
-        best = abs(M[c, c])
-        for r in range(c + 1, m):
-            if abs(M[r, c]) > best:
-                best, piv = abs(M[r, c]), r
-        if piv != c:
-            for j in range(m):
-                M[c, j], M[piv, j] = M[piv, j], M[c, j]
-            logd += 1j * np.pi
-        d = M[c, c]
-        if d == 0:
+    logd = _eliminate(M, np.empty((M.shape[0], 0), dtype=M.dtype))
+    for c in range(M.shape[0]):
+        if M[c, c] == 0:
             return complex(-np.inf, 0.0)
-        logd += np.log(d)
-        for r in range(c + 1, m):
-            f = M[r, c] / d
-            for j in range(c, m):
-                M[r, j] -= f * M[c, j]
+        logd += np.log(M[c, c])
     return logd
 
 
@@ -149,6 +147,7 @@ def _log_det_expm(A, nd, B, theta):
 
 if njit is not None:
     _matmul = njit(cache=True)(_matmul)
+    _eliminate = njit(cache=True)(_eliminate)
     _solve_inplace = njit(cache=True)(_solve_inplace)
     _logdet_block = njit(cache=True)(_logdet_block)
     _log_det_expm_jit = njit(cache=True)(_log_det_expm)
