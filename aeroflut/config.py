@@ -28,7 +28,7 @@ Every key, its unit and what is allowed (the contract of the YAML file)::
       density: rho [kg/m^3] > 0
     analysis:                        # optional; see aeroflut.wing.Analysis
       n_modes [-] >= 1; k_min, k_max [-] > 0; speed_max [m/s] > 0 or null;
-      steps_per_decade [-] >= 2; lambda_div_max [-] > 0
+      steps_per_decade [-] >= 2; lambda_div_max [-] > 0; search: tracking | modal
 
 Unknown keys are errors. All checks raise `ConfigError(key, value, allowed)`.
 """
@@ -48,7 +48,7 @@ from . import laminate as clt
 from .errors import ConfigError
 from .keys import set_key
 from .section import SectionStiffness, beam_section, matrix_section
-from .wing import Analysis, Wing
+from .wing import SEARCHES, Analysis, Wing
 
 _SECTIONS = {"name", "geometry", "structure", "inertia", "flow", "analysis"}
 
@@ -260,6 +260,7 @@ def _analysis(d: dict) -> Analysis:
         speed_max=_number(d, "speed_max", p, lo=0, default=None, null_ok=True, unit="m/s"),
         steps_per_decade=_integer(d, "steps_per_decade", p, 2, base.steps_per_decade),
         lambda_div_max=_number(d, "lambda_div_max", p, lo=0, default=base.lambda_div_max),
+        search=_choice(d, "search", p, SEARCHES, base.search),
     )
 
 

@@ -6,6 +6,12 @@ harmonic motion, so ``g > 0`` means unstable. Each in-vacuo mode is followed as 
 ``p(k)`` from ``k_max`` down to ``k_min`` (V grows as k falls) by continuation with an
 adaptive step; every sign change of g is then refined by Newton's method on the two
 real unknowns ``(k, omega)`` of ``det D(k, omega^2) = 0``, to machine precision.
+
+``analysis.search: modal`` finds the same crossings faster: the branches come from the
+modal V-g problem on the exact in-vacuo modes (`aeroflut.modal`, a few more modes than
+branches), and only the crossings are solved on the exact determinant, each checked
+against the modal one (same branch, same k interval, same direction of g). A check that
+fails falls back to the exact tracking, so the answer is always an exact root.
 """
 
 from __future__ import annotations
@@ -16,11 +22,12 @@ import numpy as np
 
 from .aero import harmonic_load_rows, reduced_frequency
 from .determinant import Determinant, log_det, log_det_direct, null_solution
-from .errors import SolverError
-from .modes import natural_frequencies
+from .errors import ConfigError, SolverError
+from .modal import modal_model
+from .modes import ModesResult, natural_frequencies
 from .operator import Operator, OperatorFactory, mass_rows
 from .roots import secant_log, secant_log_batch
-from .wing import Wing
+from .wing import SEARCHES, Wing
 
 
 @dataclass(frozen=True)
@@ -98,7 +105,10 @@ class FlutterResult:
     branches : the tracked V-g-f branches
     omega_h [rad/s]; natural_frequencies [rad/s]; n_det: determinant evaluations [-];
     worst_step : largest relative predictor-corrector gap of the tracking (a doubtful
-    branch switch shows as a value near the step limit 0.1)
+    branch switch shows as a value near the step limit 0.1); for the modal search,
+    1 - the worst eigenvector correlation between neighbouring k
+    search : "tracking" (branches of the exact determinant) or "modal" (modal V-g
+    branches, exact crossings)
     """
 
     flutter: FlutterPoint | None
@@ -110,6 +120,7 @@ class FlutterResult:
     worst_step: float
     message: str = ""
     wing: Wing | None = field(default=None, repr=False, compare=False)
+    search: str = "tracking"
 
     @property
     def success(self) -> bool:
@@ -128,6 +139,7 @@ class FlutterResult:
             "n_det": self.n_det,
             "worst_step": self.worst_step,
             "message": self.message,
+            "search": self.search,
         }
 
 
@@ -206,17 +218,20 @@ def _predict(ks: list[float], ps: np.ndarray, k_new: float) -> np.ndarray:
     return 1 / (w @ (1 / np.asarray(ps)[-len(x):]))
 
 
-def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, float]]:
+def _track_branches(prob: _FlutterProblem, omegas, opts,
+                    labels=None) -> list[tuple[Branch, float]]:
     """Follow every in-vacuo mode as a V-g-f branch p(k), k_max -> k_min (MODEL.md 6).
 
     All branches advance together on one adaptive k sequence (one batched determinant
     call per corrector iteration); a step is halved when any branch's corrector strays
     more than 5 % from its predictor, which also guards against branch switching.
+    ``labels``: the mode index of each of ``omegas`` (default 0, 1, ...).
     """
     wing = prob.wing
     b, cosl = wing.semichord, np.cos(wing.sweep)
     k_max, k_min = opts.k_max, opts.k_min
     n = len(omegas)
+    label = list(range(n)) if labels is None else list(labels)
     ks = [[k_max] for _ in range(n)]
     messages = [""] * n
     # homotopy on air density at k_max: from the in-vacuo roots to the aeroelastic ones
@@ -230,7 +245,7 @@ def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, f
     active = [i for i in range(n) if ok[i]]
     for i in range(n):
         if not ok[i]:
-            messages[i] = f"mode {i + 1}: no aeroelastic root at k = {k_max}"
+            messages[i] = f"mode {label[i] + 1}: no aeroelastic root at k = {k_max}"
     worst = np.zeros(n)
     dlog = np.log(10) / opts.steps_per_decade
     h = dlog / 2
@@ -250,7 +265,7 @@ def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, f
                 for j in np.flatnonzero(bad):
                     i = active[j]
                     v = _omega_g(ps[i][-1])[0] * b / (k_now * cosl)
-                    messages[i] = (f"mode {i + 1}: tracking stalled at k = {k_now:.4g} "
+                    messages[i] = (f"mode {label[i] + 1}: tracking stalled at k = {k_now:.4g} "
                                    f"(V = {v:.4g} m/s)")
                 active = [i for j, i in enumerate(active) if not bad[j]]
                 h = dlog / 64
@@ -276,7 +291,7 @@ def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, f
         k = np.array(ks[i])
         og = np.array([_omega_g(q) for q in ps[i]])
         speed = og[:, 0] * b / (k * cosl)
-        out.append((Branch(i, k, speed, og[:, 0], og[:, 1], np.array(ps[i]),
+        out.append((Branch(label[i], k, speed, og[:, 0], og[:, 1], np.array(ps[i]),
                            complete=not messages[i], message=messages[i]), float(worst[i])))
     return out
 
@@ -284,7 +299,11 @@ def _track_branches(prob: _FlutterProblem, omegas, opts) -> list[tuple[Branch, f
 def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
     """Newton on the real pair (k, omega) of det D(k, omega^2) = 0 (MODEL.md section 6).
 
-    Returns the root, or None if an iterate leaves ``bounds`` (k range) or stalls.
+    Returns ``(x, dg_dk)``: the root ``x = [k, omega]`` and the exact slope of the branch
+    damping there, ``dg/dk = (2/omega) Im(J_k / J_omega)`` with ``J = grad f / f`` (implicit
+    function theorem on ``f(k, p) = 0``, ``p = omega^2 / (1 + i g)``): ``dg/dk < 0`` is an
+    onset (g grows as k falls, i.e. as V grows). None if an iterate leaves ``bounds``
+    (k range) or stalls.
     """
     x = np.array([k0, omega0])
     step = np.full(2, np.inf)
@@ -306,9 +325,10 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
         x = x + step / max(1.0, np.max(np.abs(step / x)) / 0.2)
         if not (bounds[0] <= x[0] <= bounds[1] and x[1] > 0):
             return None
+        slope = float(2 / x[1] * (J[0] / J[1]).imag)
         if precise and np.all(np.abs(step) <= 1e-13 * np.abs(x)):
-            return x
-    return x if np.all(np.abs(step) <= 1e-10 * np.abs(x)) else None
+            return x, slope
+    return (x, slope) if np.all(np.abs(step) <= 1e-10 * np.abs(x)) else None
 
 
 def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
@@ -323,9 +343,9 @@ def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
     bounds = (0.5 * k_lo, 2.0 * k_hi)
     k0 = k_hi + t * (k_lo - k_hi)
     w0 = br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j])
-    x = _newton_crossing(prob, k0, w0, bounds)
-    if x is not None:
-        return x
+    root = _newton_crossing(prob, k0, w0, bounds)
+    if root is not None:
+        return root[0]
     p_hi, p_lo = br.eigenvalue[j], br.eigenvalue[j + 1]
 
     def damping(k):
@@ -345,27 +365,32 @@ def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
     p, _, _ = prob.solve(k, p_hi + s * (p_lo - p_hi))
     w = _omega_g(p)[0]
     polished = _newton_crossing(prob, k, w, bounds)
-    return polished if polished is not None else np.array([k, w])
+    return polished[0] if polished is not None else np.array([k, w])
 
 
-def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None = None,
-            k_min: float | None = None, k_max: float | None = None) -> FlutterResult:
-    """Flutter speed and frequency of the wing: every g = 0 crossing of the first modes.
+#: in-vacuo modes in the basis of the modal search beyond the branches reported [-]
+MODAL_EXTRA = 8
+#: reduced frequencies per decade of the modal V-g grid (subdivided where needed) [-]
+MODAL_PER_DECADE = 24
+#: a modal V-g step is subdivided while an eigenvector correlation is below this [-]
+MODAL_MAC_MIN = 0.9
+#: a modal g extremum (or end value) closer to zero than this is checked exactly [-]
+MODAL_HUMP = 0.02
+#: ... if the exact eigenvalue found from the modal one is within this distance [-]
+MODAL_CLOSE = 0.02
 
-    Parameters override ``wing.analysis``: n_modes [-], speed_max [m/s], k_min, k_max [-].
-    """
-    from dataclasses import replace
 
-    opts = wing.analysis
-    kw = {"n_modes": n_modes, "speed_max": speed_max, "k_min": k_min, "k_max": k_max}
-    opts = replace(opts, **{key: v for key, v in kw.items() if v is not None})
-    modes = natural_frequencies(wing, opts.n_modes)
-    prob = _FlutterProblem(wing)
-    prob.n_det = modes.n_det
-    branches, crossings, unrefined = [], [], []
+class _Unverified(Exception):
+    """The modal search could not confirm its branches on the exact determinant."""
+
+
+def _tracked_crossings(prob: _FlutterProblem, omegas, opts, labels=None):
+    """Exact tracking: the branches, their refined crossings, notes and the worst step."""
+    wing = prob.wing
+    b, cosl = wing.semichord, np.cos(wing.sweep)
+    branches, crossings, notes = [], [], []
     worst = 0.0
-    b, cosl, wh = wing.semichord, np.cos(wing.sweep), wing.omega_h
-    for br, wst in _track_branches(prob, modes.frequencies, opts):
+    for br, wst in _track_branches(prob, omegas, opts, labels):
         i = br.mode
         branches.append(br)
         worst = max(worst, wst)
@@ -373,20 +398,196 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
         for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
             x = _refine_crossing(prob, br, j)
             if x is None:
-                unrefined.append(f"mode {i + 1}: a g = 0 crossing near V = "
-                                 f"{br.speed[j]:.4g} m/s could not be refined")
+                notes.append(f"mode {i + 1}: a g = 0 crossing near V = "
+                             f"{br.speed[j]:.4g} m/s could not be refined")
                 continue
             k, w = float(x[0]), float(x[1])
             v = w * b / (k * cosl)
             if opts.speed_max is not None and v > opts.speed_max:
                 continue
             crossings.append(FlutterPoint.at(wing, v, w, i, g[j] < 0))
+    return branches, crossings, notes, worst
+
+
+def _modal_branches(model, opts) -> tuple[np.ndarray, np.ndarray, float]:
+    """The first ``n_modes`` modal V-g branches p(k) on a grid of decreasing k.
+
+    Eigenvalues are assigned to branches by eigenvector correlation between neighbouring
+    k (branch i starts on the eigenvector closest to in-vacuo mode i); a step whose worst
+    correlation is below MODAL_MAC_MIN is halved (in log k). Returns k (n_k,), p (n_k, n)
+    and the worst correlation.
+    """
+    from scipy.optimize import linear_sum_assignment
+
+    n = opts.n_modes
+    m = max(int(np.ceil(MODAL_PER_DECADE * np.log10(opts.k_max / opts.k_min))), 1)
+    ks = np.geomspace(opts.k_max, opts.k_min, m + 1)
+    for _ in range(8):
+        p, X = model.harmonic_eigenvalues(ks)
+        C = np.abs(np.einsum("kia,kib->kab", X[:-1].conj(), X[1:])) ** 2
+        best = np.argmax(C, axis=2)
+        idx = np.empty(p.shape, dtype=int)
+        idx[0] = linear_sum_assignment(np.abs(X[0]) ** 2, maximize=True)[1]
+        for j in range(len(ks) - 1):
+            perm = best[j]
+            if np.unique(perm).size < perm.size:  # ambiguous: the best one-to-one match
+                perm = linear_sum_assignment(C[j], maximize=True)[1]
+            idx[j + 1] = perm[idx[j]]
+        steps = np.arange(len(ks) - 1)[:, None]
+        mac = C[steps, idx[:-1, :n], idx[1:, :n]].min(axis=1)
+        bad = np.flatnonzero(mac < MODAL_MAC_MIN)
+        if bad.size == 0:
+            return ks, np.take_along_axis(p, idx[:, :n], axis=1), float(mac.min())
+        ks = np.sort(np.concatenate([ks, np.sqrt(ks[bad] * ks[bad + 1])]))[::-1]
+    raise _Unverified(f"modal branches correlate poorly near k = {ks[bad[0]]:.3g}")
+
+
+def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
+    """Branches from the modal V-g problem, crossings solved exactly (module docstring).
+
+    Every modal sign change of g is solved by `_newton_crossing` from its interpolated
+    (k, omega) and accepted only if the exact root lies in the same k interval (one grid
+    step of margin), within 5 % in frequency, with the same direction (exact dg/dk) and
+    is not the root of another modal crossing. Where a modal g comes within MODAL_HUMP of
+    zero without crossing (a hump, or the ends of the k range), the exact eigenvalue
+    there, if within MODAL_CLOSE of the modal one, must have the same sign of g.
+
+    Returns the branches (None for one that did not check out), the crossings of the
+    others, a reason per failed branch and the worst step measure. Raises `_Unverified`
+    when the modal branches themselves cannot be followed.
+    """
+    wing = prob.wing
+    b, cosl = wing.semichord, np.cos(wing.sweep)
+    model = modal_model(wing, len(modes.frequencies), modes=modes)
+    ks, P, mac = _modal_branches(model, opts)
+    inv = 1 / P
+    with np.errstate(invalid="ignore", divide="ignore"):
+        omega = np.where(inv.real > 0, inv.real, np.nan) ** -0.5
+        damping = inv.imag / inv.real
+    speed = omega * b / (ks[:, None] * cosl)
+    branches: list[Branch | None] = []
+    crossings, roots, failed = [], [], {}
+    for i in range(opts.n_modes):
+        # a branch ends where it turns static (omega^2 -> 0) or beyond 1.2 speed_max
+        alive = np.isfinite(omega[:, i])
+        m = len(ks) if alive.all() else int(np.argmin(alive))
+        if opts.speed_max is not None:
+            over = np.flatnonzero(speed[:m, i] > 1.2 * opts.speed_max)
+            m = m if over.size == 0 else int(over[0]) + 1  # the tracking keeps that point
+        br = Branch(i, ks[:m], speed[:m, i], omega[:m, i], damping[:m, i], P[:m, i])
+        try:
+            found = _modal_crossings(prob, br, opts, roots)
+        except _Unverified as exc:
+            failed[i] = str(exc)
+            branches.append(None)
+            continue
+        branches.append(br)
+        crossings += found
+    return branches, crossings, failed, 1.0 - mac
+
+
+def _modal_crossings(prob: _FlutterProblem, br: Branch, opts, roots: list) -> list:
+    """The exact crossings of one modal branch, checked (`_modal_search`); ``roots``
+    collects the exact (k, omega) roots found so far (no two may coincide)."""
+    wing = prob.wing
+    b, cosl = wing.semichord, np.cos(wing.sweep)
+    ks, g, i = br.k, br.damping, br.mode
+    m = len(ks)
+    step = ks[0] / ks[1] if m > 1 else 1.0
+    near = np.abs(g) < MODAL_HUMP
+    interior = np.zeros(m, bool)
+    if m > 2:
+        sg = np.sign(g)
+        same = (sg[:-2] == sg[1:-1]) & (sg[2:] == sg[1:-1])
+        interior[1:-1] = same & (np.abs(g[1:-1]) <= np.abs(g[:-2])) \
+            & (np.abs(g[1:-1]) <= np.abs(g[2:]))
+    ends = np.zeros(m, bool)
+    ends[[0, m - 1]] = True
+    for j in np.flatnonzero(near & (interior | ends)):
+        p_modal = br.eigenvalue[j]
+        p_exact, conv = prob.solve_batch(float(ks[j]), np.array([p_modal]))
+        # only a root near the modal one decides (elsewhere the modal model is off)
+        close = conv[0] and abs(p_exact[0] - p_modal) <= MODAL_CLOSE * abs(p_modal)
+        if close and np.sign(_omega_g(p_exact[0])[1]) != np.sign(g[j]):
+            raise _Unverified(f"mode {i + 1}: the exact damping at k = {ks[j]:.4g} has the "
+                              "other sign")
+    found = []
+    for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
+        t = g[j] / (g[j] - g[j + 1])
+        k0 = float(ks[j] * (ks[j + 1] / ks[j]) ** t)
+        w0 = float(br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j]))
+        if opts.speed_max is not None and w0 * b / (k0 * cosl) > 1.2 * opts.speed_max:
+            continue
+        root = _newton_crossing(prob, k0, w0, (0.5 * ks[j + 1], 2.0 * ks[j]))
+        where = f"mode {i + 1}: the modal crossing near V = {br.speed[j]:.4g} m/s"
+        if root is None:
+            raise _Unverified(f"{where} has no exact root")
+        (k, w), slope = root
+        if not (ks[j + 1] / step <= k <= ks[j] * step and abs(w - w0) <= 0.05 * w0):
+            raise _Unverified(f"{where} has its exact root elsewhere")
+        if (slope < 0) != (g[j] < 0):
+            raise _Unverified(f"{where} has the other direction")
+        if any(abs(k - k1) <= 1e-9 * k and abs(w - w1) <= 1e-9 * w for k1, w1 in roots):
+            raise _Unverified(f"{where} shares its exact root with another")
+        roots.append((k, w))
+        v = w * b / (k * cosl)
+        if opts.speed_max is None or v <= opts.speed_max:
+            found.append(FlutterPoint.at(wing, v, w, i, g[j] < 0))
+    return found
+
+
+def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None = None,
+            k_min: float | None = None, k_max: float | None = None,
+            search: str | None = None) -> FlutterResult:
+    """Flutter speed and frequency of the wing: every g = 0 crossing of the first modes.
+
+    Parameters override ``wing.analysis``: n_modes [-], speed_max [m/s], k_min, k_max [-],
+    search ("tracking" or "modal", see the module docstring).
+    """
+    from dataclasses import replace
+
+    opts = wing.analysis
+    kw = {"n_modes": n_modes, "speed_max": speed_max, "k_min": k_min, "k_max": k_max,
+          "search": search}
+    opts = replace(opts, **{key: v for key, v in kw.items() if v is not None})
+    if opts.search not in SEARCHES:
+        raise ConfigError("search", opts.search, f"one of {', '.join(SEARCHES)}")
+    prob = _FlutterProblem(wing)
+    notes: list[str] = []
+    n = opts.n_modes
+    used = opts.search
+    if used == "modal":
+        modes = natural_frequencies(wing, n + MODAL_EXTRA)
+        prob.n_det = modes.n_det
+        try:
+            branches, crossings, failed, worst = _modal_search(prob, modes, opts)
+        except _Unverified as exc:
+            notes.append(f"modal search not possible ({exc}): exact tracking used")
+            used = "tracking"
+        modes = replace(modes, frequencies=modes.frequencies[:n])
+    else:
+        modes = natural_frequencies(wing, n)
+        prob.n_det = modes.n_det
+    if used == "tracking":
+        branches, crossings, notes_t, worst = _tracked_crossings(prob, modes.frequencies,
+                                                                 opts)
+        notes += notes_t
+    elif failed:
+        # a branch whose modal crossings did not check out is tracked exactly instead
+        redo = sorted(failed)
+        exact, more, notes_t, w_t = _tracked_crossings(
+            prob, [modes.frequencies[i] for i in redo], opts, labels=redo)
+        for br in exact:
+            branches[br.mode] = br
+        crossings += more
+        notes += [f"{failed[i]}: mode {i + 1} tracked exactly" for i in redo] + notes_t
+        worst = max(worst, w_t)
     crossings.sort(key=lambda c: c.speed)
     # flutter is where a mode becomes unstable (g from - to +); a recovery crossing
     # (+ to -) is listed but never reported as the flutter point
     onsets = [c for c in crossings if c.onset]
     critical = onsets[0] if onsets else None
-    msgs = [br.message for br in branches if br.message] + unrefined
+    msgs = [br.message for br in branches if br.message] + notes
     for br in branches:
         if br.damping.size and br.damping[0] > 0:
             # e.g. Barmby's sweep terms at high k on a forward-swept wing: a tiny g > 0
@@ -397,8 +598,8 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
                     + (f" below {opts.speed_max} m/s" if opts.speed_max else ""))
     return FlutterResult(
         flutter=critical, crossings=tuple(crossings), branches=tuple(branches),
-        omega_h=wh, natural_frequencies=modes.frequencies, n_det=prob.n_det,
-        worst_step=worst, message="; ".join(msgs), wing=wing)
+        omega_h=wing.omega_h, natural_frequencies=modes.frequencies, n_det=prob.n_det,
+        worst_step=worst, message="; ".join(msgs), wing=wing, search=used)
 
 
 def flutter_mode_shape(wing: Wing, point: FlutterPoint, eta: np.ndarray | None = None):

@@ -1,7 +1,8 @@
 """The wing reduced to its exact in-vacuo modes: generalized M, K and Q(k).
 
-Used by the p-k baseline (`aeroflut.pk`) and, as a predictor only, by the exact flutter
-search (`aeroflut.flutter`), whose answers never depend on it. The modes are the exact
+Used by the p-k baseline (`aeroflut.pk`) and by the modal search of `aeroflut.flutter`
+(``analysis.search: modal``), which locates crossings on the modal V-g branches and then
+solves each one on the exact determinant. The modes are the exact
 null solutions of the cantilever determinant (no assumed shapes); the aerodynamic matrices
 project the same strip loads as the exact solver (MODEL.md section 4) on them.
 """
@@ -63,6 +64,18 @@ class ModalModel:
         rows = np.broadcast_to(rows.reshape(2, 4, -1), (2, 4, k.size))
         Q = np.einsum("rcm,rcij->mij", rows, self._projection)
         return Q.reshape(*k.shape, self.n_modes, self.n_modes)
+
+    def harmonic_eigenvalues(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The modal V-g (k-method) problem ``K q = p (M + Q(k)) q`` at each k (n_k,).
+
+        ``p = omega^2 / (1 + i g)`` [rad^2/s^2] as in the exact harmonic problem (MODEL.md
+        section 6) projected on the modes. Returns p (n_k, N) and the eigenvectors
+        (n_k, N, N) (columns, unit norm), in LAPACK's order.
+        """
+        B = self.mass + self.aero_mass(np.asarray(k, dtype=float))
+        K = np.broadcast_to(self.stiffness.astype(complex), B.shape)
+        p, X = np.linalg.eig(np.linalg.solve(B, K))
+        return p, X / np.linalg.norm(X, axis=-2, keepdims=True)
 
 
 def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,

@@ -13,6 +13,9 @@ import numpy as np
 
 from .section import SectionStiffness
 
+#: flutter search methods (``analysis.search``)
+SEARCHES = ("tracking", "modal")
+
 
 @dataclass(frozen=True)
 class Analysis:
@@ -23,6 +26,10 @@ class Analysis:
     speed_max : report flutter crossings only below this free-stream speed [m/s] (None: all)
     steps_per_decade : initial k steps per decade of the tracking (refined adaptively) [-]
     lambda_div_max : divergence searched for lambda_div = Qn^(1/2)/cos(Lambda) up to this [-]
+    search : how flutter crossings are found (`SEARCHES`): "tracking" follows every branch
+        on the exact determinant; "modal" takes the branches from the modal V-g problem on
+        the exact in-vacuo modes and solves only the crossings exactly (faster; falls back
+        to tracking where a crossing does not check out)
     """
 
     n_modes: int = 6
@@ -31,6 +38,7 @@ class Analysis:
     speed_max: float | None = None
     steps_per_decade: int = 8
     lambda_div_max: float = 30.0
+    search: str = "tracking"
 
 
 @dataclass(frozen=True)
