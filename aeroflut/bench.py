@@ -1,18 +1,27 @@
 """Cost benchmark of the exact flutter solver and of the modal p-k baseline.
 
-``python -m aeroflut.bench [--short] [--json]`` prints one row per case:
+``python -m aeroflut.bench [--short] [--json]`` prints one row per case and method:
 
     case | method | points | ms/point | det/point | ms/det | point/det | error [%] | vs exact
 
-* ms/point : median wall time of one flutter solution [ms]
-* det/point : determinant evaluations per flutter solution (``FlutterResult.n_det``; for
-  p-k only the natural-frequency search evaluates determinants)
+Methods: ``exact`` is `flutter` with the exact tracking (every branch and crossing, the
+complete V-g-f diagram); ``modal (onset)`` is the critical onset by the modal search
+(``flutter(..., first_onset_only=True)``, exact crossing); ``p-k N=`` the modal p-k
+baseline. Each of these runs cold, as on a fresh process (no cached natural frequencies).
+``sweep point`` is one point of a parametric sweep as `aeroflut sweep` computes it
+(`study.sweep_point`: flutter onset and divergence, continued from the previous point),
+the points taken in order from a cold start.
+
+* ms/point : median wall time of one solution [ms] (one process: per point per core)
+* det/point : determinant evaluations per solution (``n_det``; for p-k only the
+  natural-frequency search evaluates determinants), mean over the points of a sweep
 * ms/det : median time of one ``determinant.log_det`` on the case's operator at its
   flutter point, measured in the same run [ms]
-* point/det : ms/point / ms/det, the cost of a flutter point in determinant evaluations
+* point/det : ms/point / ms/det, the cost of a point in determinant evaluations
   (compare with det/point: the rest is overhead)
-* error [%] : flutter speed against the exact solver (0 for the exact rows)
-* vs exact : time per point relative to the exact solver on the same case, same run
+* error [%] : flutter speed against the exact tracking (0 for the exact rows; for a sweep
+  the largest over every tenth point)
+* vs exact : time per point relative to the exact tracking on the same case, same run
 
 The p-k rows use the smallest number of modes N for which the p-k flutter speed is
 within `PK_TOLERANCE` of the exact one ("equal accuracy"). Timings use
@@ -37,7 +46,9 @@ import numpy as np
 from .config import load_config
 from .determinant import log_det
 from .flutter import _FlutterProblem, flutter
+from .modes import clear_cache
 from .pk import pk_flutter
+from .study import reset_continuation, sweep_point
 from .wing import Wing
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
@@ -119,45 +130,70 @@ def _row(case, method, points, t_point, n_det, t_det, error, t_exact) -> dict:
     }
 
 
+def _cold(fn):
+    """``fn`` run as on a fresh process: no cached natural frequencies."""
+    def run():
+        clear_cache()
+        return fn()
+
+    return run
+
+
 def _single(case: Case, repeats: int) -> list[dict]:
     wing = case.wing()
     warm = repeats > 1  # a short run is warmed up once, in `run`
-    t_exact, res = _timed(lambda: flutter(wing), repeats, warm)
+    t_exact, res = _timed(_cold(lambda: flutter(wing)), repeats, warm)
     f = res.flutter
     t_det = det_time(wing, f.reduced_frequency, f.frequency, repeats=max(3, 3 * repeats))
     rows = [_row(case.name, "exact", 1, t_exact, res.n_det, t_det, 0.0, t_exact)]
+    t_m, m = _timed(_cold(lambda: flutter(wing, first_onset_only=True)), repeats, warm)
+    err = m.flutter.speed / f.speed - 1
+    rows.append(_row(case.name, "modal (onset)", 1, t_m, m.n_det, t_det, err, t_exact))
     if case.pk:
         for n in PK_MODES:
             pk = pk_flutter(wing, n)
             err = abs(pk.flutter.speed / f.speed - 1) if pk.flutter else math.inf
             if err <= PK_TOLERANCE:
                 break
-        t_pk, pk = _timed(lambda n=n: pk_flutter(wing, n), repeats, warm_up=False)
+        t_pk, pk = _timed(_cold(lambda n=n: pk_flutter(wing, n)), repeats, warm_up=False)
         err = pk.flutter.speed / f.speed - 1
         rows.append(_row(case.name, f"p-k N={n}", 1, t_pk, pk.n_det, t_det, err, t_exact))
     return rows
 
 
 def _sweep(case: Case, short: bool) -> list[dict]:
+    """The points of a sweep in order, each as `study.sweep_point` computes it (flutter
+    onset and divergence, continued from the previous point), from a cold start; the
+    error column is the largest flutter-speed difference to the exact tracking, checked on
+    every tenth point."""
     key, full, few = case.sweep
     values = few if short else full
     wings = [case.wing({key: v}) for v in values]
     if not short:
-        flutter(wings[0])  # warm-up
-    times, dets = [], []
-    ref = None
+        sweep_point(wings[0])  # warm-up (compilation, imports)
+    clear_cache()
+    reset_continuation()
+    times, dets, points = [], [], []
     for w in wings:
         t0 = time.perf_counter()
-        res = flutter(w)
+        fr, dr = sweep_point(w)
         times.append(time.perf_counter() - t0)
-        dets.append(res.n_det)
-        if ref is None and res.flutter is not None:
-            ref = (w, res.flutter)
-    w, f = ref
+        dets.append(fr.n_det + dr.n_det)
+        points.append(fr.flutter)
+    err, t_exact = 0.0, []
+    for w, p in list(zip(wings, points, strict=True))[::10]:
+        t0 = time.perf_counter()
+        ref = _cold(lambda w=w: flutter(w, search="tracking"))().flutter
+        t_exact.append(time.perf_counter() - t0)
+        if (ref is None) != (p is None):
+            err = math.inf
+        elif ref is not None:
+            err = max(err, abs(p.speed / ref.speed - 1))
+    w, f = next((w, p) for w, p in zip(wings, points, strict=True) if p is not None)
     t_det = det_time(w, f.reduced_frequency, f.frequency)
     t_point = statistics.median(times)
-    return [_row(f"{case.name}, {len(values)} pts", "exact", len(values), t_point,
-                 statistics.mean(dets), t_det, 0.0, t_point)]
+    return [_row(f"{case.name}, {len(values)} pts", "sweep point", len(values), t_point,
+                 statistics.mean(dets), t_det, err, statistics.median(t_exact))]
 
 
 def run(short: bool = False, cases: list[Case] | None = None) -> list[dict]:

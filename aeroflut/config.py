@@ -28,7 +28,7 @@ Every key, its unit and what is allowed (the contract of the YAML file)::
       density: rho [kg/m^3] > 0
     analysis:                        # optional; see aeroflut.wing.Analysis
       n_modes [-] >= 1; k_min, k_max [-] > 0; speed_max [m/s] > 0 or null;
-      steps_per_decade [-] >= 2; lambda_div_max [-] > 0; search: tracking | modal
+      steps_per_decade [-] >= 2; lambda_div_max [-] > 0; search: auto | tracking | modal
 
 Unknown keys are errors. All checks raise `ConfigError(key, value, allowed)`.
 """

@@ -135,16 +135,24 @@ def null_solution(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
     evaluated at every eta at once on the eigenvector path; with ill-conditioned
     eigenvectors the Schur blocks are used. Defined up to a constant factor.
     """
+    return null_solutions(np.asarray(A)[None], n_disp, eta)[0]
+
+
+def null_solutions(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
+    """`null_solution` for a stack of operators A (m, n, n) at once: (m, n, len(eta))."""
     A = np.asarray(A, dtype=complex)
     eta = np.asarray(eta, dtype=float)
     _, trusted, (w, V, M) = _eig_path(A, n_disp)
-    if trusted:
-        c = np.linalg.svd(M)[2][-1].conj()
-        end = np.where(w.real > 0, 1.0, 0.0)
-        E = np.exp(w[None, :] * (eta[:, None] - end[None, :]))
-        return V @ (c[None, :] * E).T
-    W, T, n1, n2, M = _schur_path(A, n_disp)[1]
-    return block_solution(W, T, n1, n2, np.linalg.svd(M)[2][-1].conj(), eta)
+    eye = np.eye(A.shape[-1])
+    c = np.linalg.svd(np.where(trusted[:, None, None], M, eye))[2][..., -1, :].conj()
+    end = np.where(w.real > 0, 1.0, 0.0)
+    with np.errstate(all="ignore"):  # the untrusted ones are replaced below
+        E = np.exp(w[:, None, :] * (eta[None, :, None] - end[:, None, :]))  # (m, n_eta, n)
+        Y = np.einsum("mij,mej->mie", V, c[:, None, :] * E)
+    for i in np.flatnonzero(~trusted):
+        W, T, n1, n2, Mi = _schur_path(A[i], n_disp)[1]
+        Y[i] = block_solution(W, T, n1, n2, np.linalg.svd(Mi)[2][-1].conj(), eta)
+    return Y
 
 
 def block_solution(W, T, n1: int, n2: int, c: np.ndarray, eta: np.ndarray) -> np.ndarray:

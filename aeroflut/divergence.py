@@ -76,7 +76,10 @@ def divergence(wing: Wing, *, lambda_div_max: float | None = None) -> Divergence
     lambda_div_max : search limit on Qn^(1/2)/cos(Lambda) [-] (default from wing.analysis)
     """
     lam_max = wing.analysis.lambda_div_max if lambda_div_max is None else lambda_div_max
-    det = Determinant(static_operator(wing))
+    # the static operator is defective (zero eigenvalues), so the eigenvector basis would
+    # hand every evaluation to the Schur path; the direct kernel is exact here to ~1e-15
+    # in q_n (tests/validation) and falls back to the scaled basis where expm grows
+    det = Determinant(static_operator(wing), direct=True)
     lam = [1e-3]
     while lam[-1] < lam_max:
         lam.append(min(lam[-1] + max(0.02, 0.04 * lam[-1]), lam_max))

@@ -7,9 +7,11 @@ harmonic motion, so ``g > 0`` means unstable. Each in-vacuo mode is followed as 
 adaptive step; every sign change of g is then refined by Newton's method on the two
 real unknowns ``(k, omega)`` of ``det D(k, omega^2) = 0``, to machine precision.
 
-``analysis.search: modal`` finds the same crossings faster: the branches come from the
-modal V-g problem on the exact in-vacuo modes (`aeroflut.modal`, a few more modes than
-branches), and only the crossings are solved on the exact determinant, each checked
+``analysis.search: modal`` finds the same crossings faster (``auto``, the default, uses
+it where only the critical onset is wanted, as in sweeps, and the tracking otherwise):
+the branches come from the modal V-g problem on the exact in-vacuo modes
+(`aeroflut.modal`, a few more modes than branches), and only the crossings are solved on
+the exact determinant, each checked
 against the modal one (same branch, same k interval, same direction of g). A check that
 fails falls back to the exact tracking, so the answer is always an exact root.
 """
@@ -109,6 +111,8 @@ class FlutterResult:
     1 - the worst eigenvector correlation between neighbouring k
     search : "tracking" (branches of the exact determinant) or "modal" (modal V-g
     branches, exact crossings)
+    basis : every in-vacuo frequency computed [rad/s] (the modal basis; a ``guess`` for
+    a neighbouring wing)
     """
 
     flutter: FlutterPoint | None
@@ -121,6 +125,7 @@ class FlutterResult:
     message: str = ""
     wing: Wing | None = field(default=None, repr=False, compare=False)
     search: str = "tracking"
+    basis: tuple[float, ...] = field(default=(), repr=False, compare=False)
 
     @property
     def success(self) -> bool:
@@ -173,7 +178,8 @@ class _FlutterProblem:
     def logdet_points(self, ks, ps, *, precise: bool = True) -> np.ndarray:
         """log det D at the pairs (k_i, p_i) in one batched call: the scaled basis (full
         accuracy) if ``precise``, else the direct kernel where it applies."""
-        ops = [self.operator(k) for k in ks]
+        built: dict[float, Operator] = {}
+        ops = [built[k] if k in built else built.setdefault(k, self.operator(k)) for k in ks]
         A = np.stack([op.A0 + p * op.A1 for op, p in zip(ops, ps, strict=True)])
         self.n_det += len(ps)
         return (log_det if precise else log_det_direct)(A, ops[0].n_disp)
@@ -296,14 +302,16 @@ def _track_branches(prob: _FlutterProblem, omegas, opts,
     return out
 
 
-def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
+def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds,
+                     xtol: float = 1e-13):
     """Newton on the real pair (k, omega) of det D(k, omega^2) = 0 (MODEL.md section 6).
 
     Returns ``(x, dg_dk)``: the root ``x = [k, omega]`` and the exact slope of the branch
     damping there, ``dg/dk = (2/omega) Im(J_k / J_omega)`` with ``J = grad f / f`` (implicit
     function theorem on ``f(k, p) = 0``, ``p = omega^2 / (1 + i g)``): ``dg/dk < 0`` is an
     onset (g grows as k falls, i.e. as V grows). None if an iterate leaves ``bounds``
-    (k range) or stalls.
+    (k range) or stalls. ``xtol``: relative step at convergence (from 1e-9 up the direct
+    kernel is accurate enough; a `_polish` then reaches machine precision).
     """
     x = np.array([k0, omega0])
     step = np.full(2, np.inf)
@@ -311,7 +319,7 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
         k, w = x
         dk, dw = 1e-7 * k, 1e-7 * w
         # the direct kernel while far from the root, the scaled basis for the last steps
-        precise = bool(np.all(np.abs(step) <= 1e-6 * np.abs(x)))
+        precise = xtol < 1e-9 and bool(np.all(np.abs(step) <= 1e-6 * np.abs(x)))
         L0, Lw, Lk = prob.logdet_points([k, k, k + dk], [w * w, (w + dw) ** 2, w * w],
                                         precise=precise)
         # secant derivatives of f divided by f, (f(x + dx) - f(x)) / (dx f(x)): exact
@@ -326,9 +334,23 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds):
         if not (bounds[0] <= x[0] <= bounds[1] and x[1] > 0):
             return None
         slope = float(2 / x[1] * (J[0] / J[1]).imag)
-        if precise and np.all(np.abs(step) <= 1e-13 * np.abs(x)):
+        if (precise or xtol >= 1e-9) and np.all(np.abs(step) <= xtol * np.abs(x)):
             return x, slope
     return (x, slope) if np.all(np.abs(step) <= 1e-10 * np.abs(x)) else None
+
+
+def _polish(prob: _FlutterProblem, x: np.ndarray) -> np.ndarray:
+    """One precise Newton step on det D(k, omega^2) = 0 from the converged root ``x``
+    rounded to 9 significant digits: machine precision again (the start is within 5e-10),
+    and a function of the rounded root only, so the digits do not depend on the path that
+    found it (a warm or a cold start): sweeps give the same bytes in any order."""
+    x0 = np.array([float(f"{v:.9g}") for v in x])
+    k, w = x0
+    dk, dw = 1e-7 * k, 1e-7 * w
+    L0, Lw, Lk = prob.logdet_points([k, k, k + dk], [w * w, (w + dw) ** 2, w * w])
+    J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
+    step = np.linalg.solve(np.array([J.real, J.imag]), np.array([-1.0, 0.0]))
+    return x0 + step if np.all(np.abs(step) <= 1e-8 * np.abs(x0)) else x
 
 
 def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
@@ -369,9 +391,9 @@ def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
 
 
 #: in-vacuo modes in the basis of the modal search beyond the branches reported [-]
-MODAL_EXTRA = 8
+MODAL_EXTRA = 4
 #: reduced frequencies per decade of the modal V-g grid (subdivided where needed) [-]
-MODAL_PER_DECADE = 24
+MODAL_PER_DECADE = 12
 #: a modal V-g step is subdivided while an eigenvector correlation is below this [-]
 MODAL_MAC_MIN = 0.9
 #: a modal g extremum (or end value) closer to zero than this is checked exactly [-]
@@ -401,7 +423,7 @@ def _tracked_crossings(prob: _FlutterProblem, omegas, opts, labels=None):
                 notes.append(f"mode {i + 1}: a g = 0 crossing near V = "
                              f"{br.speed[j]:.4g} m/s could not be refined")
                 continue
-            k, w = float(x[0]), float(x[1])
+            k, w = _polish(prob, x)
             v = w * b / (k * cosl)
             if opts.speed_max is not None and v > opts.speed_max:
                 continue
@@ -422,27 +444,34 @@ def _modal_branches(model, opts) -> tuple[np.ndarray, np.ndarray, float]:
     n = opts.n_modes
     m = max(int(np.ceil(MODAL_PER_DECADE * np.log10(opts.k_max / opts.k_min))), 1)
     ks = np.geomspace(opts.k_max, opts.k_min, m + 1)
+    p, X = model.harmonic_eigenvalues(ks)
     for _ in range(8):
-        p, X = model.harmonic_eigenvalues(ks)
-        C = np.abs(np.einsum("kia,kib->kab", X[:-1].conj(), X[1:])) ** 2
+        C = np.abs(np.swapaxes(X[:-1].conj(), 1, 2) @ X[1:]) ** 2  # correlations
         best = np.argmax(C, axis=2)
+        # where the best matches are not one-to-one, the best one-to-one assignment
+        for j in np.flatnonzero(np.any(np.sort(best, axis=1) != np.arange(p.shape[1]),
+                                       axis=1)):
+            best[j] = linear_sum_assignment(C[j], maximize=True)[1]
         idx = np.empty(p.shape, dtype=int)
         idx[0] = linear_sum_assignment(np.abs(X[0]) ** 2, maximize=True)[1]
         for j in range(len(ks) - 1):
-            perm = best[j]
-            if np.unique(perm).size < perm.size:  # ambiguous: the best one-to-one match
-                perm = linear_sum_assignment(C[j], maximize=True)[1]
-            idx[j + 1] = perm[idx[j]]
+            idx[j + 1] = best[j, idx[j]]
         steps = np.arange(len(ks) - 1)[:, None]
         mac = C[steps, idx[:-1, :n], idx[1:, :n]].min(axis=1)
         bad = np.flatnonzero(mac < MODAL_MAC_MIN)
         if bad.size == 0:
             return ks, np.take_along_axis(p, idx[:, :n], axis=1), float(mac.min())
-        ks = np.sort(np.concatenate([ks, np.sqrt(ks[bad] * ks[bad + 1])]))[::-1]
+        # halve the doubtful steps: solve only at the new k, keep k decreasing
+        k_new = np.sqrt(ks[bad] * ks[bad + 1])
+        p_new, X_new = model.harmonic_eigenvalues(k_new)
+        order = np.argsort(-np.concatenate([ks, k_new]), kind="stable")
+        ks = np.concatenate([ks, k_new])[order]
+        p = np.concatenate([p, p_new])[order]
+        X = np.concatenate([X, X_new])[order]
     raise _Unverified(f"modal branches correlate poorly near k = {ks[bad[0]]:.3g}")
 
 
-def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
+def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts, first_onset_only=False):
     """Branches from the modal V-g problem, crossings solved exactly (module docstring).
 
     Every modal sign change of g is solved by `_newton_crossing` from its interpolated
@@ -452,9 +481,11 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
     zero without crossing (a hump, or the ends of the k range), the exact eigenvalue
     there, if within MODAL_CLOSE of the modal one, must have the same sign of g.
 
-    Returns the branches (None for one that did not check out), the crossings of the
-    others, a reason per failed branch and the worst step measure. Raises `_Unverified`
-    when the modal branches themselves cannot be followed.
+    The checks and crossings are taken in order of speed; with ``first_onset_only`` none
+    is taken that cannot lie below the first confirmed onset. Returns the branches (None
+    for one that did not check out), the crossings of the others, a reason per failed
+    branch and the worst step measure. Raises `_Unverified` when the modal branches
+    themselves cannot be followed.
     """
     wing = prob.wing
     b, cosl = wing.semichord, np.cos(wing.sweep)
@@ -465,8 +496,9 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
         omega = np.where(inv.real > 0, inv.real, np.nan) ** -0.5
         damping = inv.imag / inv.real
     speed = omega * b / (ks[:, None] * cosl)
+    step = ks[0] / ks[1] if len(ks) > 1 else 1.0
     branches: list[Branch | None] = []
-    crossings, roots, failed = [], [], {}
+    tasks = []  # (lowest exact speed it can concern [m/s], kind, branch, index)
     for i in range(opts.n_modes):
         # a branch ends where it turns static (omega^2 -> 0) or beyond 1.2 speed_max
         alive = np.isfinite(omega[:, i])
@@ -475,74 +507,101 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
             over = np.flatnonzero(speed[:m, i] > 1.2 * opts.speed_max)
             m = m if over.size == 0 else int(over[0]) + 1  # the tracking keeps that point
         br = Branch(i, ks[:m], speed[:m, i], omega[:m, i], damping[:m, i], P[:m, i])
-        try:
-            found = _modal_crossings(prob, br, opts, roots)
-        except _Unverified as exc:
-            failed[i] = str(exc)
-            branches.append(None)
-            continue
         branches.append(br)
-        crossings += found
+        g = br.damping
+        near = np.abs(g) < MODAL_HUMP
+        extremum = np.zeros(m, bool)
+        extremum[[0, m - 1]] = True  # the ends of the k range
+        if m > 2:
+            sg, ag = np.sign(g), np.abs(g)
+            extremum[1:-1] = (sg[:-2] == sg[1:-1]) & (sg[2:] == sg[1:-1]) \
+                & (ag[1:-1] <= ag[:-2]) & (ag[1:-1] <= ag[2:])
+        if first_onset_only:  # keep only the checks that could reveal a missed onset
+            extremum[0] &= g[0] > 0  # exact g < 0 there: an onset just above V(k_max)
+            extremum[m - 1] &= g[m - 1] < 0  # exact g > 0 there: an onset before k_min
+        for j in np.flatnonzero(near & extremum):
+            tasks.append((br.speed[j] / step, "check", i, int(j)))
+        for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
+            # an accepted root has k <= k_j step and omega >= 0.95 omega_0
+            w_low = 0.95 * min(br.frequency[j], br.frequency[j + 1])
+            tasks.append((w_low * b / (ks[j] * step * cosl), "crossing", i, int(j)))
+    tasks.sort(key=lambda t: t[0])
+    crossings, roots, failed = [], [], {}
+    v_stop = np.inf
+    for v_low, kind, i, j in tasks:
+        if v_low > v_stop:
+            break
+        if i in failed:
+            continue
+        try:
+            if kind == "check":
+                _modal_check(prob, branches[i], j)
+                continue
+            point = _modal_crossing(prob, branches[i], j, step, roots)
+        except _Unverified as exc:  # the whole branch is then tracked exactly instead
+            failed[i] = str(exc)
+            branches[i] = None
+            crossings = [c for c in crossings if c.mode != i]
+            continue
+        if opts.speed_max is not None and point.speed > opts.speed_max:
+            continue
+        crossings.append(point)
+        if first_onset_only and point.onset:
+            v_stop = min(v_stop, point.speed)
     return branches, crossings, failed, 1.0 - mac
 
 
-def _modal_crossings(prob: _FlutterProblem, br: Branch, opts, roots: list) -> list:
-    """The exact crossings of one modal branch, checked (`_modal_search`); ``roots``
-    collects the exact (k, omega) roots found so far (no two may coincide)."""
+def _modal_check(prob: _FlutterProblem, br: Branch, j: int) -> None:
+    """The exact damping at point j of a modal branch has the modal sign (if the exact
+    eigenvalue found is within MODAL_CLOSE of the modal one); `_Unverified` otherwise."""
+    p_modal = br.eigenvalue[j]
+    p_exact, conv = prob.solve_batch(float(br.k[j]), np.array([p_modal]))
+    # only a root near the modal one decides (elsewhere the modal model is off)
+    close = conv[0] and abs(p_exact[0] - p_modal) <= MODAL_CLOSE * abs(p_modal)
+    if close and np.sign(_omega_g(p_exact[0])[1]) != np.sign(br.damping[j]):
+        raise _Unverified(f"mode {br.mode + 1}: the exact damping at k = {br.k[j]:.4g} has "
+                          "the other sign")
+
+
+def _modal_crossing(prob: _FlutterProblem, br: Branch, j: int, step: float,
+                    roots: list) -> FlutterPoint:
+    """The exact crossing of a modal branch between its points j and j + 1, checked
+    (`_modal_search`; `_Unverified` if not); ``roots`` collects the exact (k, omega)."""
     wing = prob.wing
-    b, cosl = wing.semichord, np.cos(wing.sweep)
-    ks, g, i = br.k, br.damping, br.mode
-    m = len(ks)
-    step = ks[0] / ks[1] if m > 1 else 1.0
-    near = np.abs(g) < MODAL_HUMP
-    interior = np.zeros(m, bool)
-    if m > 2:
-        sg = np.sign(g)
-        same = (sg[:-2] == sg[1:-1]) & (sg[2:] == sg[1:-1])
-        interior[1:-1] = same & (np.abs(g[1:-1]) <= np.abs(g[:-2])) \
-            & (np.abs(g[1:-1]) <= np.abs(g[2:]))
-    ends = np.zeros(m, bool)
-    ends[[0, m - 1]] = True
-    for j in np.flatnonzero(near & (interior | ends)):
-        p_modal = br.eigenvalue[j]
-        p_exact, conv = prob.solve_batch(float(ks[j]), np.array([p_modal]))
-        # only a root near the modal one decides (elsewhere the modal model is off)
-        close = conv[0] and abs(p_exact[0] - p_modal) <= MODAL_CLOSE * abs(p_modal)
-        if close and np.sign(_omega_g(p_exact[0])[1]) != np.sign(g[j]):
-            raise _Unverified(f"mode {i + 1}: the exact damping at k = {ks[j]:.4g} has the "
-                              "other sign")
-    found = []
-    for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
-        t = g[j] / (g[j] - g[j + 1])
-        k0 = float(ks[j] * (ks[j + 1] / ks[j]) ** t)
-        w0 = float(br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j]))
-        if opts.speed_max is not None and w0 * b / (k0 * cosl) > 1.2 * opts.speed_max:
-            continue
-        root = _newton_crossing(prob, k0, w0, (0.5 * ks[j + 1], 2.0 * ks[j]))
-        where = f"mode {i + 1}: the modal crossing near V = {br.speed[j]:.4g} m/s"
-        if root is None:
-            raise _Unverified(f"{where} has no exact root")
-        (k, w), slope = root
-        if not (ks[j + 1] / step <= k <= ks[j] * step and abs(w - w0) <= 0.05 * w0):
-            raise _Unverified(f"{where} has its exact root elsewhere")
-        if (slope < 0) != (g[j] < 0):
-            raise _Unverified(f"{where} has the other direction")
-        if any(abs(k - k1) <= 1e-9 * k and abs(w - w1) <= 1e-9 * w for k1, w1 in roots):
-            raise _Unverified(f"{where} shares its exact root with another")
-        roots.append((k, w))
-        v = w * b / (k * cosl)
-        if opts.speed_max is None or v <= opts.speed_max:
-            found.append(FlutterPoint.at(wing, v, w, i, g[j] < 0))
-    return found
+    ks, g = br.k, br.damping
+    t = g[j] / (g[j] - g[j + 1])
+    k0 = float(ks[j] * (ks[j + 1] / ks[j]) ** t)
+    w0 = float(br.frequency[j] + t * (br.frequency[j + 1] - br.frequency[j]))
+    root = _newton_crossing(prob, k0, w0, (0.5 * ks[j + 1], 2.0 * ks[j]), xtol=1e-9)
+    where = f"mode {br.mode + 1}: the modal crossing near V = {br.speed[j]:.4g} m/s"
+    if root is None:
+        raise _Unverified(f"{where} has no exact root")
+    x, slope = root
+    k, w = x
+    if not (ks[j + 1] / step <= k <= ks[j] * step and abs(w - w0) <= 0.05 * w0):
+        raise _Unverified(f"{where} has its exact root elsewhere")
+    if (slope < 0) != (g[j] < 0):
+        raise _Unverified(f"{where} has the other direction")
+    if any(abs(k - k1) <= 1e-9 * k and abs(w - w1) <= 1e-9 * w for k1, w1 in roots):
+        raise _Unverified(f"{where} shares its exact root with another")
+    roots.append((k, w))
+    k, w = _polish(prob, x)
+    v = w * wing.semichord / (k * np.cos(wing.sweep))
+    return FlutterPoint.at(wing, v, w, br.mode, g[j] < 0)
 
 
 def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None = None,
             k_min: float | None = None, k_max: float | None = None,
-            search: str | None = None) -> FlutterResult:
+            search: str | None = None, first_onset_only: bool = False,
+            guess=None) -> FlutterResult:
     """Flutter speed and frequency of the wing: every g = 0 crossing of the first modes.
 
     Parameters override ``wing.analysis``: n_modes [-], speed_max [m/s], k_min, k_max [-],
-    search ("tracking" or "modal", see the module docstring).
+    search ("auto", "tracking" or "modal", see the module docstring). ``first_onset_only``:
+    only the critical onset is wanted (what a sweep needs): the modal search then stops
+    there, and "auto" means "modal" (else "tracking"). ``guess``: in-vacuo frequencies of
+    a neighbouring wing [rad/s], e.g. `FlutterResult.basis`, continued instead of scanned
+    (`modes.natural_frequencies`).
     """
     from dataclasses import replace
 
@@ -556,27 +615,29 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
     notes: list[str] = []
     n = opts.n_modes
     used = opts.search
+    if used == "auto":  # the fast search where only the critical onset is wanted
+        used = "modal" if first_onset_only else "tracking"
     if used == "modal":
-        modes = natural_frequencies(wing, n + MODAL_EXTRA)
+        modes = natural_frequencies(wing, n + MODAL_EXTRA, guess=guess)
         prob.n_det = modes.n_det
         try:
-            branches, crossings, failed, worst = _modal_search(prob, modes, opts)
+            branches, crossings, failed, worst = _modal_search(prob, modes, opts,
+                                                               first_onset_only)
         except _Unverified as exc:
             notes.append(f"modal search not possible ({exc}): exact tracking used")
             used = "tracking"
-        modes = replace(modes, frequencies=modes.frequencies[:n])
     else:
-        modes = natural_frequencies(wing, n)
+        modes = natural_frequencies(wing, n, guess=guess)
         prob.n_det = modes.n_det
+    basis = modes.frequencies
     if used == "tracking":
-        branches, crossings, notes_t, worst = _tracked_crossings(prob, modes.frequencies,
-                                                                 opts)
+        branches, crossings, notes_t, worst = _tracked_crossings(prob, basis[:n], opts)
         notes += notes_t
     elif failed:
         # a branch whose modal crossings did not check out is tracked exactly instead
         redo = sorted(failed)
         exact, more, notes_t, w_t = _tracked_crossings(
-            prob, [modes.frequencies[i] for i in redo], opts, labels=redo)
+            prob, [basis[i] for i in redo], opts, labels=redo)
         for br in exact:
             branches[br.mode] = br
         crossings += more
@@ -598,8 +659,8 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
                     + (f" below {opts.speed_max} m/s" if opts.speed_max else ""))
     return FlutterResult(
         flutter=critical, crossings=tuple(crossings), branches=tuple(branches),
-        omega_h=wing.omega_h, natural_frequencies=modes.frequencies, n_det=prob.n_det,
-        worst_step=worst, message="; ".join(msgs), wing=wing, search=used)
+        omega_h=wing.omega_h, natural_frequencies=basis[:n], n_det=prob.n_det,
+        worst_step=worst, message="; ".join(msgs), wing=wing, search=used, basis=basis)
 
 
 def flutter_mode_shape(wing: Wing, point: FlutterPoint, eta: np.ndarray | None = None):

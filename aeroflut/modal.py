@@ -10,11 +10,12 @@ project the same strip loads as the exact solver (MODEL.md section 4) on them.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
 from .aero import harmonic_load_rows
-from .determinant import null_solution
+from .determinant import null_solutions
 from .errors import SolverError
 from .modes import ModesResult, modal_operator, natural_frequencies
 from .wing import Wing
@@ -62,8 +63,9 @@ class ModalModel:
         rows = harmonic_load_rows(k.ravel(), self.semichord, self.elastic_axis, self.sweep,
                                   self.density)  # (2, 4, n_k)
         rows = np.broadcast_to(rows.reshape(2, 4, -1), (2, 4, k.size))
-        Q = np.einsum("rcm,rcij->mij", rows, self._projection)
-        return Q.reshape(*k.shape, self.n_modes, self.n_modes)
+        n = self.n_modes
+        Q = rows.reshape(8, -1).T @ self._projection.reshape(8, n * n)  # sum over r, c
+        return Q.reshape(*k.shape, n, n)
 
     def harmonic_eigenvalues(self, k: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The modal V-g (k-method) problem ``K q = p (M + Q(k)) q`` at each k (n_k,).
@@ -76,6 +78,11 @@ class ModalModel:
         K = np.broadcast_to(self.stiffness.astype(complex), B.shape)
         p, X = np.linalg.eig(np.linalg.solve(B, K))
         return p, X / np.linalg.norm(X, axis=-2, keepdims=True)
+
+
+@lru_cache(maxsize=8)
+def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(n)
 
 
 def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
@@ -91,21 +98,22 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
     if not modes.success:
         raise SolverError(f"p-k: natural frequencies failed: {modes.message}")
     omega = np.array(modes.frequencies[:n_modes])
-    x, wq = np.polynomial.legendre.leggauss(n_quad)
+    x, wq = _gauss_legendre(n_quad)
     eta = (x + 1) / 2
     l = wing.semispan
     y, weights = l * eta, l * wq / 2
     op = modal_operator(wing)
     b = wing.semichord
-    shapes = np.empty((len(omega), 4, n_quad))
-    for i, w in enumerate(omega):
-        s = op.observe @ null_solution(op.matrix(w * w), op.n_disp, eta)
-        # the mode is real up to a complex factor: divide by the largest displacement entry
-        disp = np.concatenate([s[0], s[1] * b])
-        s = s / disp[np.argmax(np.abs(disp))]
-        if max(np.abs(s[0].imag).max(), b * np.abs(s[1].imag).max()) > 1e-6:
-            raise SolverError(f"p-k: in-vacuo mode {i + 1} is not real (not a mode?)")
-        shapes[i] = s.real
+    S = np.einsum("rs,mse->mre", op.observe, null_solutions(op.matrix(omega**2), op.n_disp,
+                                                            eta))
+    # each mode is real up to a complex factor: divide by its largest displacement entry
+    disp = np.concatenate([S[:, 0], S[:, 1] * b], axis=1)
+    S = S / np.take_along_axis(disp, np.argmax(np.abs(disp), axis=1)[:, None], axis=1)[..., None]
+    imag = np.maximum(np.abs(S[:, 0].imag).max(axis=1), b * np.abs(S[:, 1].imag).max(axis=1))
+    if np.any(imag > 1e-6):
+        i = int(np.argmax(imag > 1e-6))
+        raise SolverError(f"p-k: in-vacuo mode {i + 1} is not real (not a mode?)")
+    shapes = S.real
     m, sa, ia = wing.mass, wing.static_moment, wing.pitch_inertia
     h, th = shapes[:, 0], shapes[:, 1]
     integ = lambda f, g: np.einsum("iq,jq,q->ij", f, g, weights)  # noqa: E731

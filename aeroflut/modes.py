@@ -8,6 +8,13 @@ in ``p = omega^2`` and, the problem being self-adjoint, all its zeros are real, 
 winding of ``log det D`` around the scanned interval is the exact number of natural
 frequencies in it. On a mismatch the interval is bisected on counts until every root is
 isolated. None is missed below the reported bound ``omega_max``.
+
+Two shortcuts for parametric studies: results are cached by the in-vacuo operator (a sweep
+of sweep angle, density or pitch-axis-free aerodynamic data reuses the modes, bit for
+bit), and ``guess`` (the frequencies of a neighbouring wing) replaces the scan by a
+batched secant from each guess; it is accepted only if every root converges, the roots
+stay distinct and in order and none moved by more than `GUESS_MOVE`, else the full scan
+runs. A continued result is marked ``verified=False``: its count rests on continuity.
 """
 
 from __future__ import annotations
@@ -19,11 +26,21 @@ from scipy.optimize import minimize_scalar
 
 from .determinant import Determinant, null_solution
 from .operator import Operator, build_operator, mass_rows
-from .roots import bracketed_real_root, count_zeros, real_value
+from .roots import (
+    bracketed_real_root,
+    bracketed_real_roots,
+    count_zeros,
+    real_value,
+    secant_log_batch,
+)
 from .wing import Wing
 
 #: grid points per smallest uncoupled frequency spacing
 POINTS_PER_SPACING = 24
+#: largest relative change of a frequency continued from a guess [-]
+GUESS_MOVE = 0.1
+#: results kept by `natural_frequencies` (keyed by the in-vacuo operator)
+CACHE_SIZE = 16
 
 
 @dataclass(frozen=True)
@@ -32,8 +49,10 @@ class ModesResult:
 
     frequencies : ascending natural frequencies [rad/s]
     omega_h : reference frequency (C_kk/(m l^4))^(1/2) [rad/s]
-    n_det : determinant evaluations used [-]
+    n_det : determinant evaluations used [-] (0 when taken from the cache)
     omega_max : upper end of the scanned range [rad/s]
+    verified : the count is certified by the argument principle (False when continued
+    from a guess, or when the count could not be resolved)
     """
 
     frequencies: tuple[float, ...]
@@ -42,6 +61,7 @@ class ModesResult:
     omega_max: float
     success: bool = True
     message: str = ""
+    verified: bool = True
     extras: dict = field(default_factory=dict, compare=False, repr=False)
 
     @property
@@ -71,8 +91,17 @@ def _frequency_step(wing: Wing, omega: float) -> float:
     return min(bending, torsion) / POINTS_PER_SPACING
 
 
+_CACHE: dict[tuple, ModesResult] = {}
+
+
+def clear_cache() -> None:
+    """Forget every cached result (the next call scans again; benchmarks of cold runs)."""
+    _CACHE.clear()
+
+
 def natural_frequencies(
-    wing: Wing, n_modes: int | None = None, *, omega_max: float | None = None
+    wing: Wing, n_modes: int | None = None, *, omega_max: float | None = None,
+    guess=None,
 ) -> ModesResult:
     """The lowest natural frequencies of the wing, none missed (MODEL.md section 6).
 
@@ -81,10 +110,46 @@ def natural_frequencies(
     wing : the wing (density is irrelevant here)
     n_modes : number of modes wanted (default ``wing.analysis.n_modes``)
     omega_max : instead, every frequency below this bound [rad/s]
+    guess : frequencies of a neighbouring wing [rad/s] (at least ``n_modes``): continue
+        them instead of scanning (module docstring); ignored with ``omega_max``
     """
+    from dataclasses import replace
+
     n_modes = wing.analysis.n_modes if n_modes is None else n_modes
-    det = Determinant(modal_operator(wing), direct=True)
+    op = modal_operator(wing)
+    key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, n_modes, omega_max)
+    hit = _CACHE.get(key)
+    if hit is not None and (hit.verified or guess is not None):
+        return replace(hit, n_det=0)
+    det = Determinant(op, direct=True)
+    res = None
+    if guess is not None and omega_max is None and len(guess) >= n_modes:
+        res = _continued(det, np.asarray(guess[:n_modes], dtype=float), wing.omega_h)
+    if res is None:
+        res = _scanned(wing, det, n_modes, omega_max)
+    if len(_CACHE) >= CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))
+    _CACHE[key] = res
+    return res
+
+
+def _continued(det: Determinant, guess: np.ndarray, omega_h: float) -> ModesResult | None:
+    """The roots continued from ``guess`` by a batched secant, or None if doubtful."""
+    f = lambda w: det(w * w)  # noqa: E731
+    w, conv = secant_log_batch(f, guess, guess * (1 + 1e-7), rtol=1e-10)
+    w = w.real
+    ok = (np.all(conv) and np.all(w > 0) and np.all(np.diff(w) > 1e-6 * w[1:])
+          and np.all(np.abs(w - guess) <= GUESS_MOVE * guess))
+    if not ok:
+        return None
+    return ModesResult(frequencies=tuple(float(x) for x in w), omega_h=omega_h,
+                       n_det=det.n_det, omega_max=float(w[-1]), verified=False)
+
+
+def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None):
+    """The scan of the module docstring, certified by the argument principle."""
     logf = lambda w: complex(det(w * w))  # noqa: E731
+    f = lambda w: det(w * w)  # noqa: E731
     roots: list[float] = []
     w_start = w_lo = 1e-3 * wing.omega_h
     l_lo = logf(w_lo)
@@ -101,9 +166,9 @@ def natural_frequencies(
         L = np.concatenate([[l_lo], det(grid[1:] ** 2)])
         ref = np.maximum(L[:-1].real, L[1:].real)
         va, vb = real_value(L[:-1], ref), real_value(L[1:], ref)
-        for i in range(len(grid) - 1):
-            if va[i] == 0 or va[i] * vb[i] < 0:
-                roots.append(bracketed_real_root(logf, grid[i], grid[i + 1]))
+        i = np.flatnonzero((va == 0) | (va * vb < 0))
+        if i.size:  # every sign change of the block refined at once
+            roots += list(bracketed_real_roots(f, grid[i], grid[i + 1], L[i], L[i + 1]))
         w_lo, l_lo = grid[-1], L[-1]
         done_n = omega_max is None and len(roots) >= n_modes
         if done_n or (omega_max is not None and w_lo >= omega_max):
@@ -113,7 +178,6 @@ def natural_frequencies(
     roots = sorted(set(roots))
     # the argument principle counts every root in (w_start, w_lo), close pairs included;
     # f(omega) = det D(omega^2) is entire in omega too, with roots +-omega_n
-    f = lambda w: det(w * w)  # noqa: E731
     total = count_zeros(f, w_start, w_lo)
     verified = total is not None and total == len(roots)
     if total is not None and total > len(roots):
@@ -129,6 +193,7 @@ def natural_frequencies(
         n_det=det.n_det,
         omega_max=float(w_lo),
         success=ok,
+        verified=verified,
         message=("" if ok else f"found {len(roots)} of {n_modes} modes")
         + ("" if verified else " (root count not verified by the argument principle)"),
     )

@@ -112,6 +112,54 @@ def bracketed_real_root(
     return brentq(g, a, b, xtol=tol, rtol=4 * np.finfo(float).eps, maxiter=200)
 
 
+def bracketed_real_roots(
+    logf: Callable[[np.ndarray], np.ndarray],
+    a: np.ndarray,
+    b: np.ndarray,
+    la: np.ndarray | None = None,
+    lb: np.ndarray | None = None,
+    *,
+    maxiter: int = 100,
+) -> np.ndarray:
+    """`bracketed_real_root` on many brackets at once: the Anderson-Bjorck bracketing
+    secant (superlinear, never leaves its bracket), one batched ``logf`` call per
+    iteration on the unconverged brackets. ``la``, ``lb``: known log values at a, b.
+
+    Each bracket must hold a sign change of f (ValueError otherwise). Converges to
+    4 eps relative, as Brent's method.
+    """
+    a = np.array(a, dtype=float)
+    b = np.array(b, dtype=float)
+    if la is None or lb is None:
+        la, lb = np.split(logf(np.concatenate([a, b])), 2)
+    la, lb = np.asarray(la), np.asarray(lb)
+    ref = np.maximum(la.real, lb.real)
+    fa, fb = real_value(la, ref), real_value(lb, ref)
+    if np.any(fa * fb > 0):
+        bad = np.flatnonzero(fa * fb > 0)
+        raise ValueError(f"no sign change in [{a[bad[0]]}, {b[bad[0]]}]")
+    out = np.where(fa == 0, a, b)
+    active = np.flatnonzero((fa != 0) & (fb != 0))
+    tol = 4 * np.finfo(float).eps
+    for _ in range(maxiter):
+        if active.size == 0:
+            break
+        A, B, FA, FB = a[active], b[active], fa[active], fb[active]
+        c = (A * FB - B * FA) / (FB - FA)
+        c = np.where((c > np.minimum(A, B)) & (c < np.maximum(A, B)), c, (A + B) / 2)
+        fc = real_value(logf(c), ref[active])
+        side = fc * FB < 0  # the root is between c and b: b becomes the retained end
+        m = 1 - fc / FB
+        fa[active] = np.where(side, FB, FA * np.where(m > 0, m, 0.5))
+        a[active] = np.where(side, B, A)
+        b[active], fb[active] = c, fc
+        out[active] = c
+        done = (fc == 0) | (np.abs(c - B) <= tol * np.abs(c)) \
+            | (np.abs(a[active] - c) <= tol * np.abs(c))
+        active = active[~done]
+    return out
+
+
 def count_zeros(
     logf: Callable[[np.ndarray], np.ndarray],
     a: float,

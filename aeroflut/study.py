@@ -19,10 +19,11 @@ from pathlib import Path
 from typing import Any
 
 from .config import read_yaml, wing_from_dict
-from .divergence import divergence
+from .divergence import DivergenceResult, divergence
 from .errors import ConfigError
-from .flutter import flutter
+from .flutter import FlutterResult, flutter
 from .sweep import apply_point, param_name, parse_values, run_sweep
+from .wing import Wing
 
 #: output columns of a wing sweep, in order (units in the module docstring)
 WING_COLUMNS = (
@@ -47,11 +48,29 @@ LABELS = {
 }
 
 
+#: in-vacuo frequencies of the last wing evaluated in this process, by kind of wing: the
+#: next point continues them instead of scanning (`modes.natural_frequencies`). Results do
+#: not depend on it: crossings are polished from their rounded roots (`flutter._polish`).
+_NEIGHBOUR: dict[tuple, tuple[float, ...]] = {}
+
+
+def reset_continuation() -> None:
+    """Forget the last point of this process: the next `sweep_point` starts cold."""
+    _NEIGHBOUR.clear()
+
+
+def sweep_point(wing: Wing) -> tuple[FlutterResult, DivergenceResult]:
+    """The critical flutter onset and the divergence of one sweep point (``analysis.search:
+    auto`` means the modal search here), continuing the last point of this process."""
+    kind = (wing.restrained, wing.analysis.n_modes, wing.analysis.search)
+    fr = flutter(wing, first_onset_only=True, guess=_NEIGHBOUR.get(kind))
+    _NEIGHBOUR[kind] = fr.basis
+    return fr, divergence(wing)
+
+
 def evaluate_wing(config: dict) -> dict[str, Any]:
-    """One sweep point: flutter and divergence of the wing described by ``config``."""
-    wing = wing_from_dict(config)
-    fr = flutter(wing)
-    dr = divergence(wing)
+    """One sweep point as a CSV row (`WING_COLUMNS`): `sweep_point` of ``config``."""
+    fr, dr = sweep_point(wing_from_dict(config))
     row: dict[str, Any] = dict.fromkeys(WING_COLUMNS[:-2])
     messages = []
     if fr.flutter is not None:

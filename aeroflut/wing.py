@@ -14,7 +14,7 @@ import numpy as np
 from .section import SectionStiffness
 
 #: flutter search methods (``analysis.search``)
-SEARCHES = ("tracking", "modal")
+SEARCHES = ("auto", "tracking", "modal")
 
 
 @dataclass(frozen=True)
@@ -28,8 +28,9 @@ class Analysis:
     lambda_div_max : divergence searched for lambda_div = Qn^(1/2)/cos(Lambda) up to this [-]
     search : how flutter crossings are found (`SEARCHES`): "tracking" follows every branch
         on the exact determinant; "modal" takes the branches from the modal V-g problem on
-        the exact in-vacuo modes and solves only the crossings exactly (faster; falls back
-        to tracking where a crossing does not check out)
+        the exact in-vacuo modes and solves only the crossings exactly (faster; a branch
+        whose crossing does not check out is tracked); "auto": modal where only the
+        critical onset is wanted (sweeps, studies), tracking otherwise
     """
 
     n_modes: int = 6
@@ -38,7 +39,7 @@ class Analysis:
     speed_max: float | None = None
     steps_per_decade: int = 8
     lambda_div_max: float = 30.0
-    search: str = "tracking"
+    search: str = "auto"
 
 
 @dataclass(frozen=True)
