@@ -107,6 +107,7 @@ CASES = {
     "non-finite": (lambda r: r["inertia"].update(mass=float("nan")), "inertia.mass"),
     "unknown key": (lambda r: r["geometry"].update(span=3.0), "geometry.span"),
     "bad warping": (lambda r: r["structure"].update(warping="partly"), "structure.warping"),
+    "bad search": (lambda r: r.update(analysis={"search": "fast"}), "analysis.search"),
     "both beam and laminate": (lambda r: r["structure"].update(laminate={}), "structure"),
     "mass not definite": (
         lambda r: r["inertia"].update(pitch_inertia=0.1),

@@ -46,6 +46,23 @@ def test_jobs_do_not_change_numbers(tmp_path):
     assert a.read_bytes() == b.read_bytes()
 
 
+def test_continued_points_give_the_bytes_of_cold_ones(tmp_path):
+    """Close neighbours: each point continues the natural frequencies of the previous one
+    in its process (which differ with --jobs), yet the CSVs are byte-identical and equal
+    the exact tracking of each wing on its own."""
+    args = ("--param", "R", "--values", "100:104:9", "--param", "sweep", "--values", "10")
+    a, b = tmp_path / "a.csv", tmp_path / "b.csv"
+    df = sweep(a, *args, "--jobs", "1")
+    sweep(b, *args, "--jobs", "2")
+    assert a.read_bytes() == b.read_bytes()
+    for r in (100.0, 102.5):
+        wing = aeroflut.load_config(GOLAND, {"structure.shear.R": r, "geometry.sweep": 10,
+                                             "analysis.n_modes": 3})
+        api = aeroflut.flutter(wing, search="tracking").flutter
+        row = df[df.R == r].iloc[0]
+        assert (row.flutter_speed, row.flutter_frequency) == (api.speed, api.frequency)
+
+
 def test_error_point_is_a_row_and_the_sweep_goes_on(tmp_path):
     df = sweep(tmp_path / "e.csv", "--param", "x0", "--values", "-0.3,1.5,0.0", "--jobs", "1")
     assert list(df.status) == ["ok", "error", "ok"]

@@ -137,3 +137,37 @@ def test_compiled_kernel_equals_scipy_expm(monkeypatch):
     with_kernel = determinant.log_det_direct(A, op.n_disp)
     monkeypatch.setattr(determinant, "log_det_expm", None)
     assert np.all(_ratio(determinant.log_det_direct(A, op.n_disp), with_kernel) < 1e-10)
+
+
+def test_batched_real_roots_equal_brent():
+    from scipy.optimize import brentq
+
+    from aeroflut.roots import bracketed_real_roots
+
+    # a real f of huge magnitude known by its log: f = exp(50 x) cos(x)
+    def logf(x):
+        return 50 * np.asarray(x) + np.log(np.cos(np.asarray(x)).astype(complex))
+
+    a = np.array([1.0, 4.0, 7.5])
+    b = np.array([2.0, 5.0, 8.0])
+    roots = bracketed_real_roots(logf, a, b)
+    ref = [brentq(np.cos, lo, hi, xtol=1e-15) for lo, hi in zip(a, b, strict=True)]
+    assert np.allclose(roots, ref, rtol=1e-15, atol=0)
+    assert np.allclose(roots, np.pi * np.array([0.5, 1.5, 2.5]), rtol=1e-15, atol=0)
+    with pytest.raises(ValueError, match="no sign change"):
+        bracketed_real_roots(logf, np.array([2.0]), np.array([3.0]))
+
+
+def test_batched_null_solutions_equal_one_by_one(goland):
+    from aeroflut.determinant import null_solution, null_solutions
+    from aeroflut.modes import modal_operator
+
+    op = modal_operator(goland)
+    w = np.array(aeroflut.natural_frequencies(goland, 3).frequencies)
+    eta = np.linspace(0, 1, 7)
+    Y = null_solutions(op.matrix(w**2), op.n_disp, eta)
+    for i in range(3):
+        y = null_solution(op.matrix(w[i] ** 2), op.n_disp, eta)
+        # equal up to the arbitrary complex factor of a null vector
+        c = (y.conj() * Y[i]).sum() / (y.conj() * y).sum()
+        assert np.allclose(Y[i], c * y, rtol=0, atol=1e-12 * np.abs(y).max() * abs(c))

@@ -7,7 +7,7 @@ import pytest
 
 import aeroflut
 from aeroflut.roots import count_zeros
-from tests.helpers import GOLAND, with_section
+from tests.helpers import GOLAND, ROOT, with_section
 
 
 def test_count_zeros_of_a_polynomial():
@@ -33,3 +33,39 @@ def test_exact_double_root_is_found_twice(goland):
 def test_bound_mode_reports_everything_below(goland):
     res = aeroflut.natural_frequencies(goland, omega_max=300.0)
     assert res.frequencies == pytest.approx((48.1523, 95.7026, 243.7345), rel=1e-5)
+
+
+def test_continued_frequencies_equal_the_scan():
+    """A guess from a neighbouring wing (R 100 -> 101) gives the scanned roots to 1e-10 at
+    a fraction of the cost; a result from the cache costs no determinant at all."""
+    from aeroflut.modes import clear_cache
+
+    base = ROOT / "configs" / "goland_wr_shear.yaml"
+    near = aeroflut.load_config(base, {"structure.shear.R": 100.0})
+    wing = aeroflut.load_config(base, {"structure.shear.R": 101.0})
+    clear_cache()
+    guess = aeroflut.natural_frequencies(near, 10).frequencies
+    clear_cache()
+    cold = aeroflut.natural_frequencies(wing, 10)
+    clear_cache()
+    warm = aeroflut.natural_frequencies(wing, 10, guess=guess)
+    assert cold.verified and not warm.verified
+    assert np.allclose(warm.frequencies, cold.frequencies, rtol=1e-10, atol=0)
+    assert warm.n_det < cold.n_det / 5
+    again = aeroflut.natural_frequencies(wing, 10, guess=guess)
+    assert again.n_det == 0 and again.frequencies == warm.frequencies
+    # a cold request is not served a continued (unverified) result
+    assert aeroflut.natural_frequencies(wing, 10).verified
+
+
+@pytest.mark.parametrize("bad", ["far", "merged"])
+def test_a_doubtful_guess_falls_back_to_the_scan(goland, bad):
+    from aeroflut.modes import clear_cache
+
+    clear_cache()
+    ref = np.array(aeroflut.natural_frequencies(goland, 4).frequencies)
+    # 'far': every guess 30 % off; 'merged': two guesses on the same root
+    guess = ref * 1.3 if bad == "far" else np.array([ref[0], ref[1], ref[1] * 1.001, ref[3]])
+    clear_cache()
+    res = aeroflut.natural_frequencies(goland, 4, guess=guess)
+    assert res.verified and res.frequencies == pytest.approx(tuple(ref), rel=1e-12)
