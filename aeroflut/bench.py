@@ -6,7 +6,7 @@
 
 Methods: ``exact`` is `flutter` with the exact tracking (every branch and crossing, the
 complete V-g-f diagram); ``modal (onset)`` is the critical onset by the modal search
-(``flutter(..., first_onset_only=True)``, exact crossing); ``p-k N=`` the modal p-k
+(``flutter(..., search="modal")``, exact crossing); ``p-k N=`` the modal p-k
 baseline. Each of these runs cold, as on a fresh process (no cached natural frequencies).
 ``sweep point`` is one point of a parametric sweep as `aeroflut sweep` computes it
 (`study.sweep_point`: flutter onset and divergence, continued from the previous point),
@@ -146,7 +146,7 @@ def _single(case: Case, repeats: int) -> list[dict]:
     f = res.flutter
     t_det = det_time(wing, f.reduced_frequency, f.frequency, repeats=max(3, 3 * repeats))
     rows = [_row(case.name, "exact", 1, t_exact, res.n_det, t_det, 0.0, t_exact)]
-    t_m, m = _timed(_cold(lambda: flutter(wing, first_onset_only=True)), repeats, warm)
+    t_m, m = _timed(_cold(lambda: flutter(wing, search="modal")), repeats, warm)
     err = m.flutter.speed / f.speed - 1
     rows.append(_row(case.name, "modal (onset)", 1, t_m, m.n_det, t_det, err, t_exact))
     if case.pk:

@@ -7,13 +7,14 @@ harmonic motion, so ``g > 0`` means unstable. Each in-vacuo mode is followed as 
 adaptive step; every sign change of g is then refined by Newton's method on the two
 real unknowns ``(k, omega)`` of ``det D(k, omega^2) = 0``, to machine precision.
 
-``analysis.search: modal`` finds the same crossings faster (``auto``, the default, uses
-it where only the critical onset is wanted, as in sweeps, and the tracking otherwise):
-the branches come from the modal V-g problem on the exact in-vacuo modes
-(`aeroflut.modal`, a few more modes than branches), and only the crossings are solved on
-the exact determinant, each checked
-against the modal one (same branch, same k interval, same direction of g). A check that
-fails falls back to the exact tracking, so the answer is always an exact root.
+``analysis.search: modal`` finds the critical onset (the flutter point) faster, and is
+what sweeps use (``auto``, the default: tracking for one analysis, modal in sweeps): the
+branches come from the modal V-g problem on the exact in-vacuo modes (`aeroflut.modal`,
+a few more modes than branches), and only the crossings up to the first onset are solved
+on the exact determinant, each checked against the modal one (same branch, same k
+interval, same direction of g), as are the branches themselves where g nears zero and
+at their fastest point below the onset. A branch that does not check out is tracked
+exactly instead, so the answer is always an exact root of the same branches.
 """
 
 from __future__ import annotations
@@ -398,7 +399,7 @@ MODAL_PER_DECADE = 12
 MODAL_MAC_MIN = 0.9
 #: a modal g extremum (or end value) closer to zero than this is checked exactly [-]
 MODAL_HUMP = 0.02
-#: ... if the exact eigenvalue found from the modal one is within this distance [-]
+#: a checked modal eigenvalue must be within this relative distance of the exact one [-]
 MODAL_CLOSE = 0.02
 
 
@@ -471,18 +472,19 @@ def _modal_branches(model, opts) -> tuple[np.ndarray, np.ndarray, float]:
     raise _Unverified(f"modal branches correlate poorly near k = {ks[bad[0]]:.3g}")
 
 
-def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts, first_onset_only=False):
+def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
     """Branches from the modal V-g problem, crossings solved exactly (module docstring).
 
     Every modal sign change of g is solved by `_newton_crossing` from its interpolated
     (k, omega) and accepted only if the exact root lies in the same k interval (one grid
     step of margin), within 5 % in frequency, with the same direction (exact dg/dk) and
     is not the root of another modal crossing. Where a modal g comes within MODAL_HUMP of
-    zero without crossing (a hump, or the ends of the k range), the exact eigenvalue
-    there, if within MODAL_CLOSE of the modal one, must have the same sign of g.
+    zero without crossing (a hump, or the ends of the k range), and at the last point of
+    every branch below the stop speed, the exact eigenvalue found from the modal one must
+    be within MODAL_CLOSE of it, with the same sign of g.
 
-    The checks and crossings are taken in order of speed; with ``first_onset_only`` none
-    is taken that cannot lie below the first confirmed onset. Returns the branches (None
+    The checks and crossings are taken in order of speed, and none that cannot lie below
+    the first confirmed onset: the search ends at the critical onset. Returns the branches (None
     for one that did not check out), the crossings of the others, a reason per failed
     branch and the worst step measure. Raises `_Unverified` when the modal branches
     themselves cannot be followed.
@@ -516,9 +518,9 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts, first_onset_o
             sg, ag = np.sign(g), np.abs(g)
             extremum[1:-1] = (sg[:-2] == sg[1:-1]) & (sg[2:] == sg[1:-1]) \
                 & (ag[1:-1] <= ag[:-2]) & (ag[1:-1] <= ag[2:])
-        if first_onset_only:  # keep only the checks that could reveal a missed onset
-            extremum[0] &= g[0] > 0  # exact g < 0 there: an onset just above V(k_max)
-            extremum[m - 1] &= g[m - 1] < 0  # exact g > 0 there: an onset before k_min
+        # at the ends, keep only the checks that could reveal a missed onset
+        extremum[0] &= g[0] > 0  # exact g < 0 there: an onset just above V(k_max)
+        extremum[m - 1] &= g[m - 1] < 0  # exact g > 0 there: an onset before k_min
         for j in np.flatnonzero(near & extremum):
             tasks.append((br.speed[j] / step, "check", i, int(j)))
         for j in np.flatnonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0):
@@ -546,21 +548,34 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts, first_onset_o
         if opts.speed_max is not None and point.speed > opts.speed_max:
             continue
         crossings.append(point)
-        if first_onset_only and point.onset:
+        if point.onset:
             v_stop = min(v_stop, point.speed)
+    # each branch must still be an exact eigenvalue where it matters most: at its last
+    # point below the stop speed (the end of the k range if none), the modal model being
+    # least accurate at high speed; there a wrong branch identity shows
+    for i, br in enumerate(branches):
+        reach = np.flatnonzero(br.speed <= v_stop) if br is not None else []
+        if len(reach) == 0:
+            continue
+        try:
+            _modal_check(prob, br, int(reach[-1]))
+        except _Unverified as exc:
+            failed[i] = str(exc)
+            branches[i] = None
+            crossings = [c for c in crossings if c.mode != i]
     return branches, crossings, failed, 1.0 - mac
 
 
 def _modal_check(prob: _FlutterProblem, br: Branch, j: int) -> None:
-    """The exact damping at point j of a modal branch has the modal sign (if the exact
-    eigenvalue found is within MODAL_CLOSE of the modal one); `_Unverified` otherwise."""
+    """Point j of a modal branch is within MODAL_CLOSE of an exact eigenvalue with the
+    same sign of g; `_Unverified` otherwise."""
     p_modal = br.eigenvalue[j]
     p_exact, conv = prob.solve_batch(float(br.k[j]), np.array([p_modal]))
-    # only a root near the modal one decides (elsewhere the modal model is off)
-    close = conv[0] and abs(p_exact[0] - p_modal) <= MODAL_CLOSE * abs(p_modal)
-    if close and np.sign(_omega_g(p_exact[0])[1]) != np.sign(br.damping[j]):
-        raise _Unverified(f"mode {br.mode + 1}: the exact damping at k = {br.k[j]:.4g} has "
-                          "the other sign")
+    where = f"mode {br.mode + 1} at k = {br.k[j]:.4g}"
+    if not conv[0] or abs(p_exact[0] - p_modal) > MODAL_CLOSE * abs(p_modal):
+        raise _Unverified(f"{where}: the modal eigenvalue is off the exact one")
+    if np.sign(_omega_g(p_exact[0])[1]) != np.sign(br.damping[j]):
+        raise _Unverified(f"{where}: the exact damping has the other sign")
 
 
 def _modal_crossing(prob: _FlutterProblem, br: Branch, j: int, step: float,
@@ -592,16 +607,13 @@ def _modal_crossing(prob: _FlutterProblem, br: Branch, j: int, step: float,
 
 def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None = None,
             k_min: float | None = None, k_max: float | None = None,
-            search: str | None = None, first_onset_only: bool = False,
-            guess=None) -> FlutterResult:
+            search: str | None = None, guess=None) -> FlutterResult:
     """Flutter speed and frequency of the wing: every g = 0 crossing of the first modes.
 
     Parameters override ``wing.analysis``: n_modes [-], speed_max [m/s], k_min, k_max [-],
-    search ("auto", "tracking" or "modal", see the module docstring). ``first_onset_only``:
-    only the critical onset is wanted (what a sweep needs): the modal search then stops
-    there, and "auto" means "modal" (else "tracking"). ``guess``: in-vacuo frequencies of
-    a neighbouring wing [rad/s], e.g. `FlutterResult.basis`, continued instead of scanned
-    (`modes.natural_frequencies`).
+    search ("tracking", "modal" or "auto" = "tracking", see the module docstring).
+    ``guess``: in-vacuo frequencies of a neighbouring wing [rad/s], e.g.
+    `FlutterResult.basis`, continued instead of scanned (`modes.natural_frequencies`).
     """
     from dataclasses import replace
 
@@ -614,15 +626,12 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
     prob = _FlutterProblem(wing)
     notes: list[str] = []
     n = opts.n_modes
-    used = opts.search
-    if used == "auto":  # the fast search where only the critical onset is wanted
-        used = "modal" if first_onset_only else "tracking"
+    used = "tracking" if opts.search == "auto" else opts.search
     if used == "modal":
         modes = natural_frequencies(wing, n + MODAL_EXTRA, guess=guess)
         prob.n_det = modes.n_det
         try:
-            branches, crossings, failed, worst = _modal_search(prob, modes, opts,
-                                                               first_onset_only)
+            branches, crossings, failed, worst = _modal_search(prob, modes, opts)
         except _Unverified as exc:
             notes.append(f"modal search not possible ({exc}): exact tracking used")
             used = "tracking"
@@ -640,6 +649,11 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
             prob, [basis[i] for i in redo], opts, labels=redo)
         for br in exact:
             branches[br.mode] = br
+        # a modal crossing that is the root of an exactly tracked branch carried the wrong
+        # branch identity: the tracked one is kept
+        crossings = [c for c in crossings if not any(
+            abs(c.speed - t.speed) <= 1e-9 * t.speed
+            and abs(c.frequency - t.frequency) <= 1e-9 * t.frequency for t in more)]
         crossings += more
         notes += [f"{failed[i]}: mode {i + 1} tracked exactly" for i in redo] + notes_t
         worst = max(worst, w_t)

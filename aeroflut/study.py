@@ -62,8 +62,9 @@ def reset_continuation() -> None:
 def sweep_point(wing: Wing) -> tuple[FlutterResult, DivergenceResult]:
     """The critical flutter onset and the divergence of one sweep point (``analysis.search:
     auto`` means the modal search here), continuing the last point of this process."""
-    kind = (wing.restrained, wing.analysis.n_modes, wing.analysis.search)
-    fr = flutter(wing, first_onset_only=True, guess=_NEIGHBOUR.get(kind))
+    search = "modal" if wing.analysis.search == "auto" else wing.analysis.search
+    kind = (wing.restrained, wing.analysis.n_modes, search)
+    fr = flutter(wing, search=search, guess=_NEIGHBOUR.get(kind))
     _NEIGHBOUR[kind] = fr.basis
     return fr, divergence(wing)
 

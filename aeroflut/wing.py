@@ -26,11 +26,11 @@ class Analysis:
     speed_max : report flutter crossings only below this free-stream speed [m/s] (None: all)
     steps_per_decade : initial k steps per decade of the tracking (refined adaptively) [-]
     lambda_div_max : divergence searched for lambda_div = Qn^(1/2)/cos(Lambda) up to this [-]
-    search : how flutter crossings are found (`SEARCHES`): "tracking" follows every branch
-        on the exact determinant; "modal" takes the branches from the modal V-g problem on
-        the exact in-vacuo modes and solves only the crossings exactly (faster; a branch
-        whose crossing does not check out is tracked); "auto": modal where only the
-        critical onset is wanted (sweeps, studies), tracking otherwise
+    search : how flutter is found (`SEARCHES`): "tracking" follows every branch on the
+        exact determinant (all crossings, the complete V-g-f diagram); "modal" finds the
+        critical onset from the modal V-g branches on the exact in-vacuo modes, solving
+        and checking its crossings exactly (faster; a branch that does not check out is
+        tracked); "auto": tracking for one analysis, modal in sweeps and studies
     """
 
     n_modes: int = 6

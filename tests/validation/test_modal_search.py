@@ -44,36 +44,34 @@ def test_modal_search_equals_tracking(config, overrides):
     wing = aeroflut.load_config(CONFIGS / config, overrides)
     exact = aeroflut.flutter(wing, search="tracking")
     modal = aeroflut.flutter(wing, search="modal")
-    onset = aeroflut.flutter(wing, first_onset_only=True)  # auto -> modal
-    assert modal.search == onset.search == "modal" and exact.search == "tracking"
+    assert modal.search == "modal" and exact.search == "tracking"
+    assert aeroflut.flutter(wing).search == "tracking"  # auto, for one analysis
     # the critical onset: the same root, to the last digits
-    for res in (modal, onset):
-        assert (res.flutter is None) == (exact.flutter is None)
-        if exact.flutter is not None:
-            assert key(res.flutter) == key(exact.flutter)
-            assert res.flutter.speed == pytest.approx(exact.flutter.speed, rel=1e-13)
-            assert res.flutter.frequency == pytest.approx(exact.flutter.frequency, rel=1e-13)
-    # every modal crossing is one of the exact ones (same branch, direction and root)
+    assert (modal.flutter is None) == (exact.flutter is None)
+    if exact.flutter is not None:
+        assert key(modal.flutter) == key(exact.flutter)
+        assert modal.flutter.speed == pytest.approx(exact.flutter.speed, rel=1e-13)
+        assert modal.flutter.frequency == pytest.approx(exact.flutter.frequency, rel=1e-13)
+    # every modal crossing is one of the exact ones (same branch, direction and root) ...
     for c in modal.crossings:
         same = [e for e in exact.crossings if key(e) == key(c)
                 and e.speed == pytest.approx(c.speed, rel=1e-10)]
         assert same, (c, exact.crossings)
-    # and every exact crossing up to twice the flutter speed is found
-    if exact.flutter is not None:
-        low = [e for e in exact.crossings if e.speed <= 2 * exact.flutter.speed]
-        for e in low:
-            assert any(key(c) == key(e) and c.speed == pytest.approx(e.speed, rel=1e-10)
-                       for c in modal.crossings), (e, modal.crossings)
+    # ... and every exact crossing up to the flutter speed is found (recoveries included)
+    v_f = np.inf if exact.flutter is None else exact.flutter.speed
+    for e in (e for e in exact.crossings if e.speed <= v_f):
+        assert any(key(c) == key(e) and c.speed == pytest.approx(e.speed, rel=1e-10)
+                   for c in modal.crossings), (e, modal.crossings)
 
 
 def test_modal_search_costs_fewer_determinants(goland):
     clear_cache()
     exact = aeroflut.flutter(goland, search="tracking")
     clear_cache()
-    onset = aeroflut.flutter(goland, first_onset_only=True)
+    onset = aeroflut.flutter(goland, search="modal")
     assert onset.n_det < 0.5 * exact.n_det
     # with the in-vacuo modes known (cached), the onset costs a few Newton steps
-    again = aeroflut.flutter(goland, first_onset_only=True)
+    again = aeroflut.flutter(goland, search="modal")
     assert again.n_det <= 40 and again.flutter == onset.flutter
 
 
