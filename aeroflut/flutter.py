@@ -205,6 +205,20 @@ class _FlutterProblem:
         g = np.asarray(guesses, dtype=complex)
         return secant_log_batch(f, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol)
 
+    def solve_points(self, ks, guesses: np.ndarray, rtol: float = 1e-4):
+        """`solve_batch` for one eigenvalue near each guess, each at its own k (one batched
+        call per secant iteration over all of them)."""
+        ops = [self.operator(k) for k in ks]
+        A0 = np.stack([op.A0 for op in ops])
+        A1 = np.stack([op.A1 for op in ops])
+
+        def f(p, i):
+            self.n_det += p.size
+            return log_det_direct(A0[i] + p[:, None, None] * A1[i], ops[0].n_disp)
+
+        g = np.asarray(guesses, dtype=complex)
+        return secant_log_batch(f, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol, indexed=True)
+
 
 def _omega_g(p: complex) -> tuple[float, float]:
     inv = 1 / p
@@ -529,53 +543,60 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
             tasks.append((w_low * b / (ks[j] * step * cosl), "crossing", i, int(j)))
     tasks.sort(key=lambda t: t[0])
     crossings, roots, failed = [], [], {}
-    v_stop = np.inf
-    for v_low, kind, i, j in tasks:
-        if v_low > v_stop:
-            break
-        if i in failed:
-            continue
-        try:
-            if kind == "check":
-                _modal_check(prob, branches[i], j)
+    done, checked = set(), set()
+
+    def fail(i: int, reason: str) -> None:  # the branch is then tracked exactly instead
+        nonlocal crossings
+        failed[i] = reason
+        branches[i] = None
+        crossings = [c for c in crossings if c.mode != i]
+
+    while True:
+        v_stop = min((c.speed for c in crossings if c.onset), default=np.inf)
+        live = [t for t in tasks if t[0] <= v_stop and t[2] not in failed and t not in done]
+        cross = [t for t in live if t[1] == "crossing"]
+        if cross:  # one at a time, in order of speed: each may lower the stop speed
+            done.add(cross[0])
+            _, _, i, j = cross[0]
+            try:
+                point = _modal_crossing(prob, branches[i], j, step, roots)
+            except _Unverified as exc:
+                fail(i, str(exc))
                 continue
-            point = _modal_crossing(prob, branches[i], j, step, roots)
-        except _Unverified as exc:  # the whole branch is then tracked exactly instead
-            failed[i] = str(exc)
-            branches[i] = None
-            crossings = [c for c in crossings if c.mode != i]
+            if opts.speed_max is None or point.speed <= opts.speed_max:
+                crossings.append(point)
             continue
-        if opts.speed_max is not None and point.speed > opts.speed_max:
-            continue
-        crossings.append(point)
-        if point.onset:
-            v_stop = min(v_stop, point.speed)
-    # each branch must still be an exact eigenvalue where it matters most: at its last
-    # point below the stop speed (the end of the k range if none), the modal model being
-    # least accurate at high speed; there a wrong branch identity shows
-    for i, br in enumerate(branches):
-        reach = np.flatnonzero(br.speed <= v_stop) if br is not None else []
-        if len(reach) == 0:
-            continue
-        try:
-            _modal_check(prob, br, int(reach[-1]))
-        except _Unverified as exc:
-            failed[i] = str(exc)
-            branches[i] = None
-            crossings = [c for c in crossings if c.mode != i]
+        # then, in one batch, the checks below the stop speed and every branch at its
+        # fastest point below it (the modal model is least accurate at high speed, and
+        # there a wrong branch identity shows)
+        todo = {(i, j) for _, _, i, j in live}
+        for i, br in enumerate(branches):
+            reach = np.flatnonzero(br.speed <= v_stop) if br is not None else []
+            if len(reach):
+                todo.add((i, int(reach[-1])))
+        todo -= checked
+        if not todo:
+            break
+        checked |= todo
+        done.update(live)
+        for i, reason in _modal_checks(prob, branches, sorted(todo)).items():
+            fail(i, reason)
     return branches, crossings, failed, 1.0 - mac
 
 
-def _modal_check(prob: _FlutterProblem, br: Branch, j: int) -> None:
-    """Point j of a modal branch is within MODAL_CLOSE of an exact eigenvalue with the
-    same sign of g; `_Unverified` otherwise."""
-    p_modal = br.eigenvalue[j]
-    p_exact, conv = prob.solve_batch(float(br.k[j]), np.array([p_modal]))
-    where = f"mode {br.mode + 1} at k = {br.k[j]:.4g}"
-    if not conv[0] or abs(p_exact[0] - p_modal) > MODAL_CLOSE * abs(p_modal):
-        raise _Unverified(f"{where}: the modal eigenvalue is off the exact one")
-    if np.sign(_omega_g(p_exact[0])[1]) != np.sign(br.damping[j]):
-        raise _Unverified(f"{where}: the exact damping has the other sign")
+def _modal_checks(prob: _FlutterProblem, branches, points) -> dict[int, str]:
+    """Each point (i, j) of a modal branch must be within MODAL_CLOSE of an exact
+    eigenvalue with the same sign of g. Returns the reason per branch that fails."""
+    P = np.array([branches[i].eigenvalue[j] for i, j in points])
+    p_exact, conv = prob.solve_points([branches[i].k[j] for i, j in points], P)
+    failed: dict[int, str] = {}
+    for (i, j), p_m, p_e, ok in zip(points, P, p_exact, conv, strict=True):
+        where = f"mode {i + 1} at k = {branches[i].k[j]:.4g}"
+        if not ok or abs(p_e - p_m) > MODAL_CLOSE * abs(p_m):
+            failed.setdefault(i, f"{where}: the modal eigenvalue is off the exact one")
+        elif np.sign(_omega_g(p_e)[1]) != np.sign(branches[i].damping[j]):
+            failed.setdefault(i, f"{where}: the exact damping has the other sign")
+    return failed
 
 
 def _modal_crossing(prob: _FlutterProblem, br: Branch, j: int, step: float,

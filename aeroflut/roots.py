@@ -53,12 +53,22 @@ def secant_log_batch(
     *,
     rtol: float = 1e-13,
     maxiter: int = 30,
+    indexed: bool = False,
 ) -> tuple[np.ndarray, np.ndarray]:
     """`secant_log` on many independent roots at once (one batched ``logf`` call per
-    iteration, on the unconverged ones only). Returns (roots, converged)."""
+    iteration, on the unconverged ones only). Returns (roots, converged).
+
+    ``indexed``: call ``logf(p, index)`` with the position of each value in ``p0`` (for
+    roots of different functions, one per position).
+    """
     p0 = np.array(p0, dtype=complex)
     p1 = np.array(p1, dtype=complex)
-    l0, l1 = np.split(logf(np.concatenate([p0, p1])), 2)  # one batched call for both
+    def call(p, index):
+        return logf(p, index) if indexed else logf(p)
+
+    every = np.arange(p0.size)
+    # both starting points in one batched call
+    l0, l1 = np.split(call(np.concatenate([p0, p1]), np.concatenate([every, every])), 2)
     done = np.zeros(p0.shape, bool)
     out = p1.copy()
     active = np.flatnonzero(~done)
@@ -77,7 +87,7 @@ def secant_log_batch(
             break
         p0[active], l0[active] = p1[active], l1[active]
         p1[active] = p2
-        l1[active] = logf(p2)
+        l1[active] = call(p2, active)
         exact = ~np.isfinite(l1[active].real) & (l1[active].real < 0)
         out[active[exact]] = p2[exact]
         done[active[exact]] = True
