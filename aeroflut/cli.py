@@ -132,7 +132,9 @@ def _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes):
     if json_out:
         emit_json(res.to_dict())
         return
-    how = "exact" if method == "exact" else f"modal p-k, {8 if modes is None else modes} modes"
+    how = {"tracking": "exact, V-g tracking", "modal": "exact, modal search up to the onset"}
+    how = how.get(res.search) if method == "exact" else \
+        f"modal p-k, {8 if modes is None else modes} modes"
     typer.echo(f"Flutter of {wing.name} (sweep {math.degrees(wing.sweep):g} deg, "
                f"rho = {wing.density:g} kg/m^3, omega_h = {res.omega_h:.4f} rad/s; {how})")
     f = res.flutter

@@ -103,8 +103,9 @@ class Branch:
 class FlutterResult:
     """Result of `flutter`.
 
-    flutter : the critical (lowest-speed) crossing, or None when no branch crosses g = 0
-    crossings : every g = 0 crossing found, by speed
+    flutter : the critical (lowest-speed) onset, or None when no branch becomes unstable
+    crossings : every g = 0 crossing found, by speed (the modal search stops at the
+    critical onset: crossings above it only on branches that were tracked exactly)
     branches : the tracked V-g-f branches
     omega_h [rad/s]; natural_frequencies [rad/s]; n_det: determinant evaluations [-];
     worst_step : largest relative predictor-corrector gap of the tracking (a doubtful
@@ -498,10 +499,10 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
     be within MODAL_CLOSE of it, with the same sign of g.
 
     The checks and crossings are taken in order of speed, and none that cannot lie below
-    the first confirmed onset: the search ends at the critical onset. Returns the branches (None
-    for one that did not check out), the crossings of the others, a reason per failed
-    branch and the worst step measure. Raises `_Unverified` when the modal branches
-    themselves cannot be followed.
+    the first confirmed onset (or ``speed_max``): the search ends at the critical onset.
+    Returns the branches (None for one that did not check out), the crossings of the
+    others, a reason per failed branch and the worst step measure. Raises `_Unverified`
+    when the modal branches themselves cannot be followed.
     """
     wing = prob.wing
     b, cosl = wing.semichord, np.cos(wing.sweep)
@@ -551,8 +552,9 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
         branches[i] = None
         crossings = [c for c in crossings if c.mode != i]
 
+    v_max = np.inf if opts.speed_max is None else opts.speed_max
     while True:
-        v_stop = min((c.speed for c in crossings if c.onset), default=np.inf)
+        v_stop = min((c.speed for c in crossings if c.onset), default=v_max)
         live = [t for t in tasks if t[0] <= v_stop and t[2] not in failed and t not in done]
         cross = [t for t in live if t[1] == "crossing"]
         if cross:  # one at a time, in order of speed: each may lower the stop speed
@@ -582,6 +584,28 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
         for i, reason in _modal_checks(prob, branches, sorted(todo)).items():
             fail(i, reason)
     return branches, crossings, failed, 1.0 - mac
+
+
+def _modal_flutter(prob: _FlutterProblem, modes: ModesResult, opts):
+    """`_modal_search`, with every branch that did not check out tracked exactly instead.
+
+    Returns the branches, crossings, notes and worst step measure as `_tracked_crossings`.
+    """
+    branches, crossings, failed, worst = _modal_search(prob, modes, opts)
+    if not failed:
+        return branches, crossings, [], worst
+    redo = sorted(failed)
+    exact, more, notes, w_t = _tracked_crossings(
+        prob, [modes.frequencies[i] for i in redo], opts, labels=redo)
+    for br in exact:
+        branches[br.mode] = br
+    # a modal crossing at the root of an exactly tracked branch carried the wrong branch
+    # identity: the tracked one is kept
+    crossings = [c for c in crossings if not any(
+        abs(c.speed - t.speed) <= 1e-9 * t.speed
+        and abs(c.frequency - t.frequency) <= 1e-9 * t.frequency for t in more)]
+    notes = [f"{failed[i]}: mode {i + 1} tracked exactly" for i in redo] + notes
+    return branches, crossings + more, notes, max(worst, w_t)
 
 
 def _modal_checks(prob: _FlutterProblem, branches, points) -> dict[int, str]:
@@ -652,7 +676,7 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
         modes = natural_frequencies(wing, n + MODAL_EXTRA, guess=guess)
         prob.n_det = modes.n_det
         try:
-            branches, crossings, failed, worst = _modal_search(prob, modes, opts)
+            branches, crossings, notes, worst = _modal_flutter(prob, modes, opts)
         except _Unverified as exc:
             notes.append(f"modal search not possible ({exc}): exact tracking used")
             used = "tracking"
@@ -663,21 +687,6 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
     if used == "tracking":
         branches, crossings, notes_t, worst = _tracked_crossings(prob, basis[:n], opts)
         notes += notes_t
-    elif failed:
-        # a branch whose modal crossings did not check out is tracked exactly instead
-        redo = sorted(failed)
-        exact, more, notes_t, w_t = _tracked_crossings(
-            prob, [basis[i] for i in redo], opts, labels=redo)
-        for br in exact:
-            branches[br.mode] = br
-        # a modal crossing that is the root of an exactly tracked branch carried the wrong
-        # branch identity: the tracked one is kept
-        crossings = [c for c in crossings if not any(
-            abs(c.speed - t.speed) <= 1e-9 * t.speed
-            and abs(c.frequency - t.frequency) <= 1e-9 * t.frequency for t in more)]
-        crossings += more
-        notes += [f"{failed[i]}: mode {i + 1} tracked exactly" for i in redo] + notes_t
-        worst = max(worst, w_t)
     crossings.sort(key=lambda c: c.speed)
     # flutter is where a mode becomes unstable (g from - to +); a recovery crossing
     # (+ to -) is listed but never reported as the flutter point
