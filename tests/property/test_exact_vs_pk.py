@@ -5,22 +5,12 @@ the Goland wing; wherever the exact solver finds flutter below 500 m/s, the 10-m
 solution (exact in-vacuo modes, same strip theory) finds the same onset within 0.1 %.
 """
 
-import numpy as np
 import pytest
 
 import aeroflut
-from tests.helpers import CONFIGS
+from tests.helpers import CONFIGS, random_wings
 
-RNG = np.random.default_rng(2026)
-CASES = [
-    {"geometry.sweep": float(RNG.uniform(-40, 40)),
-     "structure.shear.R": float(RNG.choice([0.0, RNG.uniform(0, 1000)])),
-     "geometry.elastic_axis": float(RNG.uniform(-0.5, 0.2)),
-     "inertia.cg_offset": float(RNG.uniform(0.0, 0.35)),
-     "structure.warping": str(RNG.choice(["free", "restrained"])),
-     "flow.density": float(RNG.uniform(0.4, 1.4))}
-    for _ in range(8)
-]
+CASES = random_wings(2026, 8)
 
 
 @pytest.mark.parametrize("overrides", CASES, ids=[f"case{i}" for i in range(len(CASES))])

@@ -15,20 +15,11 @@ import pytest
 import aeroflut
 from aeroflut.modes import clear_cache
 from aeroflut.study import reset_continuation, sweep_point
-from tests.helpers import CONFIGS
+from tests.helpers import CONFIGS, random_wings
 
 flutter_module = importlib.import_module("aeroflut.flutter")
 
-RNG = np.random.default_rng(1212)
-RANDOM = [
-    {"geometry.sweep": float(RNG.uniform(-35, 40)),
-     "structure.shear.R": float(RNG.choice([0.0, RNG.uniform(0, 1000)])),
-     "geometry.elastic_axis": float(RNG.uniform(-0.5, 0.2)),
-     "inertia.cg_offset": float(RNG.uniform(0.0, 0.35)),
-     "structure.warping": str(RNG.choice(["free", "restrained"])),
-     "flow.density": float(RNG.uniform(0.4, 1.4))}
-    for _ in range(10)
-]
+RANDOM = random_wings(1212, 10)
 WINGS = [("goland.yaml", {}), ("goland_swept30.yaml", {}), ("goland_forward15.yaml", {}),
          ("goland_wr_shear.yaml", {}), ("composite_fsw.yaml", {}), ("composite_plate.yaml", {})]
 WINGS += [("goland.yaml", o) for o in RANDOM]
