@@ -10,8 +10,8 @@ frequencies in it. On a mismatch the interval is bisected on counts until every 
 isolated. None is missed below the reported bound ``omega_max``.
 
 Two shortcuts for parametric studies: results are cached by the in-vacuo operator (a sweep
-of sweep angle, density or pitch-axis-free aerodynamic data reuses the modes, bit for
-bit), and ``guess`` (the frequencies of a neighbouring wing) replaces the scan by a
+over aerodynamic data only, sweep angle or density, reuses the modes bit for bit), and
+``guess`` (the frequencies of a neighbouring wing) replaces the scan by a
 batched secant from each guess; it is accepted only if every root converges, the roots
 stay distinct and in order and none moved by more than `GUESS_MOVE`, else the full scan
 runs. A continued result is marked ``verified=False``: its count rests on continuity.
@@ -19,7 +19,7 @@ runs. A continued result is marked ``verified=False``: its count rests on contin
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 from scipy.optimize import minimize_scalar
@@ -113,8 +113,6 @@ def natural_frequencies(
     guess : frequencies of a neighbouring wing [rad/s] (at least ``n_modes``): continue
         them instead of scanning (module docstring); ignored with ``omega_max``
     """
-    from dataclasses import replace
-
     n_modes = wing.analysis.n_modes if n_modes is None else n_modes
     op = modal_operator(wing)
     key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, n_modes, omega_max)

@@ -63,6 +63,7 @@ def secant_log_batch(
     """
     p0 = np.array(p0, dtype=complex)
     p1 = np.array(p1, dtype=complex)
+
     def call(p, index):
         return logf(p, index) if indexed else logf(p)
 
