@@ -19,7 +19,7 @@ from tests.helpers import CONFIGS, random_wings
 
 flutter_module = importlib.import_module("aeroflut.flutter")
 
-RANDOM = random_wings(1212, 10)
+RANDOM = random_wings(1212, 30)
 WINGS = [("goland.yaml", {}), ("goland_swept30.yaml", {}), ("goland_forward15.yaml", {}),
          ("goland_wr_shear.yaml", {}), ("composite_fsw.yaml", {}), ("composite_plate.yaml", {})]
 WINGS += [("goland.yaml", o) for o in RANDOM]
