@@ -2,9 +2,10 @@
 
 At omega = 0 the loads are the static strip loads (lift-curve slope 2 pi, MODEL.md 4),
 ``A(q_n) = A0 + q_n A1`` is real, and so is ``det D(q_n)``. The search scans
-``lambda_div = Qn^(1/2) / cos(Lambda)`` upward and refines the first sign change with
-Brent's method. A wing whose determinant keeps its sign up to ``lambda_div_max`` (typically
-back-swept) is free of divergence in that range: a status, not an error.
+``lambda_div = Qn^(1/2) / cos(Lambda)`` upward and refines the first sign change with a
+bracketing secant (Anderson-Bjorck, to 4 eps as Brent's method). A wing whose
+determinant keeps its sign up to ``lambda_div_max`` (typically back-swept) is free of
+divergence in that range: a status, not an error.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import numpy as np
 from .aero import static_load_rows
 from .determinant import Determinant
 from .operator import Operator, build_operator
-from .roots import bracketed_real_root, real_value
+from .roots import bracketed_real_roots, real_value
 from .wing import Wing
 
 
@@ -97,8 +98,9 @@ def divergence(wing: Wing, *, lambda_div_max: float | None = None) -> Divergence
         hits = np.flatnonzero(s <= 0)
         if hits.size:
             i = hits[0]
-            logf = lambda x: complex(det(_qn_from_lambda(wing, x)))  # noqa: E731
-            root = bracketed_real_root(logf, block[i], block[i + 1])
+            logf = lambda x: det(_qn_from_lambda(wing, x))  # noqa: E731
+            root = float(bracketed_real_roots(logf, block[i:i + 1], block[i + 1:i + 2],
+                                              L[i:i + 1], L[i + 1:i + 2])[0])
             break
         l_prev = L[-1]
     if root is None:
