@@ -21,6 +21,7 @@ from .divergence import divergence as run_divergence
 from .errors import AeroflutError, ConfigError
 from .flutter import flutter as run_flutter
 from .modes import natural_frequencies
+from .wing import SEARCHES
 
 app = typer.Typer(add_completion=False, no_args_is_help=True,
                   help="Exact flutter and divergence of swept anisotropic wings (SI units).")
@@ -101,16 +102,22 @@ def flutter(
         help="exact (V-g tracking of the exact determinant) or pk (modal p-k).")] = "exact",
     modes: Annotated[int | None, typer.Option(
         "--modes", help="Modes tracked (exact) or assumed modes (pk, default 8).")] = None,
+    search: Annotated[str | None, typer.Option(
+        help="exact method: tracking (every branch and crossing) or modal (the critical "
+             "onset, faster); default analysis.search")] = None,
     debug: DebugOpt = False,
 ):
     """Flutter speed and frequency (exact V-g tracking and refinement, or modal p-k)."""
-    _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes, debug=debug)
+    _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes, search,
+             debug=debug)
 
 
 @command
-def _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes):
+def _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes, search):
     if method not in ("exact", "pk"):
         raise ConfigError("--method", method, "must be one of exact, pk")
+    if search is not None and search not in SEARCHES:
+        raise ConfigError("--search", search, f"must be one of {', '.join(SEARCHES)}")
     if modes is not None and modes < 1:
         raise ConfigError("--modes", modes, "must be an integer >= 1")
     wing = _load(config, set_)
@@ -119,7 +126,7 @@ def _flutter(config, json_out, set_, vg, plot, modes_plot, method, modes):
 
         res = pk_flutter(wing, 8 if modes is None else modes)
     else:
-        res = run_flutter(wing, n_modes=modes)
+        res = run_flutter(wing, n_modes=modes, search=search)
     if vg or plot or modes_plot:
         from . import plots
 

@@ -135,6 +135,16 @@ def test_not_yaml_and_missing_file(tmp_path):
         assert len(res.stderr.strip().splitlines()) == 1
 
 
+def test_search_option_gives_the_same_onset(flutter_json):
+    res = run("flutter", GOLAND, "--json", "--search", "modal")
+    assert res.exit_code == 0, res.output
+    modal = json.loads(res.stdout)
+    assert modal["search"] == "modal" and flutter_json["search"] == "tracking"
+    assert modal["flutter"] == flutter_json["flutter"]
+    bad = run("flutter", GOLAND, "--search", "fast")
+    assert bad.exit_code == 2 and "--search" in bad.stderr
+
+
 def test_bad_set_option():
     res = run("flutter", GOLAND, "--set", "geometry.sweep")
     assert res.exit_code == 2 and "--set" in res.stderr
