@@ -525,6 +525,8 @@ def _modal_search(prob: _FlutterProblem, modes: ModesResult, opts):
             m = m if over.size == 0 else int(over[0]) + 1  # the tracking keeps that point
         br = Branch(i, ks[:m], speed[:m, i], omega[:m, i], damping[:m, i], P[:m, i])
         branches.append(br)
+        if m == 0:  # static already at k_max: nothing to follow
+            continue
         g = br.damping
         near = np.abs(g) < MODAL_HUMP
         extremum = np.zeros(m, bool)
@@ -677,7 +679,7 @@ def flutter(wing: Wing, *, n_modes: int | None = None, speed_max: float | None =
         prob.n_det = modes.n_det
         try:
             branches, crossings, notes, worst = _modal_flutter(prob, modes, opts)
-        except _Unverified as exc:
+        except (_Unverified, SolverError) as exc:
             notes.append(f"modal search not possible ({exc}): exact tracking used")
             used = "tracking"
     else:

@@ -138,3 +138,14 @@ def test_bad_search_is_a_config_error(goland):
         aeroflut.flutter(goland, search="fast")
     with pytest.raises(aeroflut.ConfigError, match="analysis.search"):
         aeroflut.load_config(CONFIGS / "goland.yaml", {"analysis.search": "fast"})
+
+
+@pytest.mark.parametrize("speed_max", [140.0, 150.0, 600.0])
+def test_speed_max_is_honoured(speed_max):
+    wing = aeroflut.load_config(CONFIGS / "goland_forward15.yaml")
+    exact = aeroflut.flutter(wing, speed_max=speed_max, search="tracking")
+    modal = aeroflut.flutter(wing, speed_max=speed_max, search="modal")
+    assert (modal.flutter is None) == (exact.flutter is None)
+    if exact.flutter is not None:
+        assert modal.flutter.speed == pytest.approx(exact.flutter.speed, rel=1e-13)
+    assert all(c.speed <= speed_max for c in modal.crossings)
