@@ -43,6 +43,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import modal
 from .config import load_config
 from .determinant import log_det
 from .flutter import _FlutterProblem, flutter
@@ -131,9 +132,10 @@ def _row(case, method, points, t_point, n_det, t_det, error, t_exact) -> dict:
 
 
 def _cold(fn):
-    """``fn`` run as on a fresh process: no cached natural frequencies."""
+    """``fn`` run as on a fresh process: no cached natural frequencies or modal models."""
     def run():
         clear_cache()
+        modal.clear_cache()
         return fn()
 
     return run
@@ -172,6 +174,7 @@ def _sweep(case: Case, short: bool) -> list[dict]:
     if not short:
         sweep_point(wings[0])  # warm-up (compilation, imports)
     clear_cache()
+    modal.clear_cache()
     reset_continuation()
     times, dets, points = [], [], []
     for w in wings:

@@ -9,7 +9,7 @@ project the same strip loads as the exact solver (MODEL.md section 4) on them.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import lru_cache
 
 import numpy as np
@@ -80,6 +80,16 @@ class ModalModel:
         return p, X / np.linalg.norm(X, axis=-2, keepdims=True)
 
 
+#: models kept by `modal_model` (keyed by the structure and the natural frequencies)
+CACHE_SIZE = 8
+_CACHE: dict[tuple, ModalModel] = {}
+
+
+def clear_cache() -> None:
+    """Forget every cached model (benchmarks of cold runs)."""
+    _CACHE.clear()
+
+
 @lru_cache(maxsize=8)
 def _gauss_legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.polynomial.legendre.leggauss(n)
@@ -98,12 +108,19 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
     if not modes.success:
         raise SolverError(f"p-k: natural frequencies failed: {modes.message}")
     omega = np.array(modes.frequencies[:n_modes])
+    op = modal_operator(wing)
+    l, b = wing.semispan, wing.semichord
+    m, sa, ia = wing.mass, wing.static_moment, wing.pitch_inertia
+    # the shapes and matrices depend on the structure only: a sweep over aerodynamic data
+    # (sweep angle, density, pitch axis) reuses them
+    key = (op.A0.tobytes(), op.A1.tobytes(), omega.tobytes(), n_quad, l, b, m, sa, ia)
+    aero = {"n_det": modes.n_det, "elastic_axis": wing.elastic_axis, "sweep": wing.sweep,
+            "density": wing.density}
+    if key in _CACHE:
+        return replace(_CACHE[key], **aero)
     x, wq = _gauss_legendre(n_quad)
     eta = (x + 1) / 2
-    l = wing.semispan
     y, weights = l * eta, l * wq / 2
-    op = modal_operator(wing)
-    b = wing.semichord
     S = np.einsum("rs,mse->mre", op.observe, null_solutions(op.matrix(omega**2), op.n_disp,
                                                             eta))
     # each mode is real up to a complex factor: divide by its largest displacement entry
@@ -114,7 +131,6 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
         i = int(np.argmax(imag > 1e-6))
         raise SolverError(f"p-k: in-vacuo mode {i + 1} is not real (not a mode?)")
     shapes = S.real
-    m, sa, ia = wing.mass, wing.static_moment, wing.pitch_inertia
     h, th = shapes[:, 0], shapes[:, 1]
     integ = lambda f, g: np.einsum("iq,jq,q->ij", f, g, weights)  # noqa: E731
     M = m * integ(h, h) - sa * (integ(h, th) + integ(th, h)) + ia * integ(th, th)
@@ -126,8 +142,12 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
     K = np.diag(omega**2 * np.diag(M))
     u = shapes[:, :2]  # [h, theta] (N, 2, nq): the virtual displacements
     proj = np.einsum("irq,jcq,q->rcij", u, shapes, weights)
-    return ModalModel(
+    for a in (omega, M, K, y, weights, shapes, proj):
+        a.setflags(write=False)  # shared by every model taken from the cache
+    model = ModalModel(
         frequencies=omega, mass=M, stiffness=K, y=y, weights=weights, shapes=shapes,
-        orthogonality=float(off.max()), n_det=modes.n_det, semichord=b,
-        elastic_axis=wing.elastic_axis, sweep=wing.sweep, density=wing.density,
-        _projection=proj)
+        orthogonality=float(off.max()), semichord=b, _projection=proj, **aero)
+    if len(_CACHE) >= CACHE_SIZE:
+        _CACHE.pop(next(iter(_CACHE)))
+    _CACHE[key] = model
+    return model
