@@ -15,7 +15,7 @@ import pytest
 import aeroflut
 from aeroflut.modes import clear_cache
 from aeroflut.study import reset_continuation, sweep_point
-from tests.helpers import CONFIGS, random_wings
+from tests.helpers import CONFIGS, ROOT, random_wings
 
 flutter_module = importlib.import_module("aeroflut.flutter")
 
@@ -149,3 +149,19 @@ def test_speed_max_is_honoured(speed_max):
     if exact.flutter is not None:
         assert modal.flutter.speed == pytest.approx(exact.flutter.speed, rel=1e-13)
     assert all(c.speed <= speed_max for c in modal.crossings)
+
+
+def test_a_figure_by_the_tracking_has_the_bytes_of_the_committed_modal_one(tmp_path):
+    """Fig. 12 (64 points: R, sweep +-15 deg, FW/WR) swept with the exact tracking instead
+    of the modal search that made results/fig12.csv: the same CSV, byte for byte (both
+    polish their crossings from the rounded roots)."""
+    from dataclasses import replace
+
+    from aeroflut.study import load_study, wing_sweep
+    from aeroflut.sweep import apply_point
+
+    study = load_study(CONFIGS / "figures" / "fig12.yaml")
+    base = apply_point(study.base, {"analysis.search": "tracking"})
+    study = replace(study, base=base)
+    wing_sweep(study.base, study.params, tmp_path / "fig12.csv", jobs=2, progress=False)
+    assert (tmp_path / "fig12.csv").read_bytes() == (ROOT / "results" / "fig12.csv").read_bytes()
