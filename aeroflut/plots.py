@@ -76,7 +76,9 @@ def plot_vg(result: FlutterResult, path: str | Path, *, title: str | None = None
     ax_g.grid(alpha=0.3)
     ax_f.grid(alpha=0.3)
     name = result.wing.name if result.wing is not None else ""
-    how = f"modal p-k, {result.n_modes} modes" if pk else "exact strip theory"
+    how = (f"modal p-k, {result.n_modes} modes" if pk else
+           "modal V-g branches, exact crossings" if result.search == "modal" else
+           "exact strip theory")
     fig.suptitle(title or f"V-g-f diagram, {name} ({how})")
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
