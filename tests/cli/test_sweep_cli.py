@@ -77,10 +77,12 @@ def test_no_divergence_is_a_status_with_a_gap(tmp_path):
 
 
 def test_resume_after_kill_keeps_points_and_adds_no_duplicates(tmp_path):
-    """Kill a real sweep process part-way, resume it: no loss, no duplicates."""
+    """Kill a real sweep process part-way, resume it: no loss, no duplicates. (100 points:
+    a sweep point takes milliseconds, and the kill must come before the end.)"""
     out = tmp_path / "k.csv"
+    values, n = "0:990:100", 100
     cmd = [sys.executable, "-m", "aeroflut", "sweep", GOLAND, "--param", "R",
-           "--values", "0:90:10", *FAST, "--out", str(out), "--jobs", "1", "--quiet"]
+           "--values", values, *FAST, "--out", str(out), "--jobs", "1", "--quiet"]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     import time
 
@@ -88,14 +90,14 @@ def test_resume_after_kill_keeps_points_and_adds_no_duplicates(tmp_path):
     while time.time() - t0 < 60:
         if out.exists() and len(out.read_text().splitlines()) >= 3:
             break
-        time.sleep(0.05)
+        time.sleep(0.005)
     proc.kill()
     proc.wait()
     partial = pd.read_csv(out)
-    assert 1 <= len(partial) < 10
-    full = sweep(out, "--param", "R", "--values", "0:90:10", "--jobs", "2", "--resume")
-    assert sorted(full.point) == list(range(10))
-    fresh = sweep(tmp_path / "f.csv", "--param", "R", "--values", "0:90:10", "--jobs", "2")
+    assert 1 <= len(partial) < n
+    full = sweep(out, "--param", "R", "--values", values, "--jobs", "2", "--resume")
+    assert sorted(full.point) == list(range(n))
+    fresh = sweep(tmp_path / "f.csv", "--param", "R", "--values", values, "--jobs", "2")
     pd.testing.assert_frame_equal(full, fresh)
     kept = full.set_index("point").loc[partial.point, "flutter_speed"]
     assert list(kept) == list(partial.flutter_speed)
