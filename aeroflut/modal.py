@@ -17,7 +17,7 @@ import numpy as np
 from .aero import harmonic_load_rows
 from .determinant import null_solutions
 from .errors import SolverError
-from .modes import ModesResult, modal_operator, natural_frequencies
+from .modes import BoundedCache, ModesResult, modal_operator, natural_frequencies
 from .wing import Wing
 
 #: Gauss-Legendre points along the span for the generalized matrices (exact modes are smooth)
@@ -82,7 +82,7 @@ class ModalModel:
 
 #: models kept by `modal_model` (keyed by the structure and the natural frequencies)
 CACHE_SIZE = 8
-_CACHE: dict[tuple, ModalModel] = {}
+_CACHE = BoundedCache(CACHE_SIZE)
 
 
 def clear_cache() -> None:
@@ -116,8 +116,9 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
     key = (op.A0.tobytes(), op.A1.tobytes(), omega.tobytes(), n_quad, l, b, m, sa, ia)
     aero = {"n_det": modes.n_det, "elastic_axis": wing.elastic_axis, "sweep": wing.sweep,
             "density": wing.density}
-    if key in _CACHE:
-        return replace(_CACHE[key], **aero)
+    hit = _CACHE.get(key)
+    if hit is not None:
+        return replace(hit, **aero)
     x, wq = _gauss_legendre(n_quad)
     eta = (x + 1) / 2
     y, weights = l * eta, l * wq / 2
@@ -147,7 +148,5 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
     model = ModalModel(
         frequencies=omega, mass=M, stiffness=K, y=y, weights=weights, shapes=shapes,
         orthogonality=float(off.max()), semichord=b, _projection=proj, **aero)
-    if len(_CACHE) >= CACHE_SIZE:
-        _CACHE.pop(next(iter(_CACHE)))
-    _CACHE[key] = model
+    _CACHE.put(key, model)
     return model

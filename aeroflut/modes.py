@@ -19,6 +19,7 @@ runs. A continued result is marked ``verified=False``: its count rests on contin
 
 from __future__ import annotations
 
+import threading
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
@@ -91,7 +92,31 @@ def _frequency_step(wing: Wing, omega: float) -> float:
     return min(bending, torsion) / POINTS_PER_SPACING
 
 
-_CACHE: dict[tuple, ModesResult] = {}
+class BoundedCache:
+    """A small first-in-first-out cache, safe for threads (a Dask worker may run several
+    points at once in one process)."""
+
+    def __init__(self, size: int):
+        self.size = size
+        self._items: dict = {}
+        self._lock = threading.Lock()
+
+    def get(self, key):
+        with self._lock:
+            return self._items.get(key)
+
+    def put(self, key, value) -> None:
+        with self._lock:
+            if key not in self._items and len(self._items) >= self.size:
+                self._items.pop(next(iter(self._items)))
+            self._items[key] = value
+
+    def clear(self) -> None:
+        with self._lock:
+            self._items.clear()
+
+
+_CACHE = BoundedCache(CACHE_SIZE)
 
 
 def clear_cache() -> None:
@@ -125,9 +150,7 @@ def natural_frequencies(
         res = _continued(det, np.asarray(guess[:n_modes], dtype=float), wing.omega_h)
     if res is None:
         res = _scanned(wing, det, n_modes, omega_max)
-    if len(_CACHE) >= CACHE_SIZE:
-        _CACHE.pop(next(iter(_CACHE)))
-    _CACHE[key] = res
+    _CACHE.put(key, res)
     return res
 
 

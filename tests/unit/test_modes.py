@@ -69,3 +69,28 @@ def test_a_doubtful_guess_falls_back_to_the_scan(goland, bad):
     clear_cache()
     res = aeroflut.natural_frequencies(goland, 4, guess=guess)
     assert res.verified and res.frequencies == pytest.approx(tuple(ref), rel=1e-12)
+
+
+def test_bounded_cache_is_fifo_and_safe_for_threads():
+    import threading
+
+    from aeroflut.modes import BoundedCache
+
+    cache = BoundedCache(3)
+    for i in range(5):
+        cache.put(i, str(i))
+    assert [cache.get(i) for i in range(5)] == [None, None, "2", "3", "4"]
+    cache.put(3, "again")  # a present key does not evict
+    assert cache.get(2) == "2" and cache.get(3) == "again"
+
+    def hammer(offset):
+        for i in range(2000):
+            cache.put((offset, i % 7), i)
+            cache.get((offset, (i + 3) % 7))
+
+    threads = [threading.Thread(target=hammer, args=(k,)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(cache._items) == 3
