@@ -1,11 +1,15 @@
-"""Compiled kernel of the continuation determinant (numba): expm and det of small stacks.
+"""Compiled kernels (numba): expm and det of small stacks, eigen-decompositions.
 
-`log_det_expm(A, n_disp)` returns, for every matrix of a stack (m, n, n) of complex
-operators, ``log det Phi_ff`` with ``Phi = expm(A)`` (Higham's scaling and squaring with
+`log_det_expm(A, n_disp)` returns, for every matrix of a stack (m, n, n) of operators
+(real or complex), ``log det Phi_ff`` with ``Phi = expm(A)`` (Higham's scaling and squaring with
 the degree-13 Pade approximant, one scaling per matrix) and the largest ``|Phi|`` entry,
 so that the caller can fall back to the scaled basis where Phi grows. It is the hot loop
 of the flutter tracking: LAPACK calls cost ~20 us each on 6x6 matrices, this ~3 us.
 Without numba, `aeroflut.determinant` uses scipy's expm instead (same values).
+
+`eig(A)` decomposes stacks of small complex matrices (the modal V-g problems of the modal
+search, `aeroflut.modal`): a textbook Hessenberg + shifted QR, about twice as fast as LAPACK
+at n ~ 10, checked by its residual.
 """
 
 from __future__ import annotations
@@ -22,14 +26,16 @@ _B = np.array([64764752532480000.0, 32382376266240000.0, 7771770303897600.0,
                1187353796428800.0, 129060195264000.0, 10559470521600.0, 670442572800.0,
                33522128640.0, 1323241920.0, 40840800.0, 960960.0, 16380.0, 182.0, 1.0])
 _THETA13 = 5.371920351148152
+#: largest residual |A v - w v| / max|A_ij| of `eig` before LAPACK takes over [-]
+EIG_RESIDUAL = 1e-12
 
 
 def _matmul(a, b, out):
     n = a.shape[0]
     for i in range(n):
         for j in range(n):
-            s = 0j
-            for k in range(n):
+            s = a[i, 0] * b[0, j]  # of a's type: real stacks stay real (4x fewer flops)
+            for k in range(1, n):
                 s += a[i, k] * b[k, j]
             out[i, j] = s
 
@@ -83,7 +89,7 @@ def _logdet_block(P, nd):
     for c in range(M.shape[0]):
         if M[c, c] == 0:
             return complex(-np.inf, 0.0)
-        logd += np.log(M[c, c])
+        logd += np.log(complex(M[c, c]))
     return logd
 
 
@@ -91,7 +97,7 @@ def _log_det_expm(A, nd, B, theta):
     m, n = A.shape[0], A.shape[1]
     out = np.empty(m, dtype=np.complex128)
     big = np.empty(m)
-    A2 = np.empty((n, n), dtype=np.complex128)
+    A2 = np.empty((n, n), dtype=A.dtype)
     A4 = np.empty_like(A2)
     A6 = np.empty_like(A2)
     T = np.empty_like(A2)
@@ -145,19 +151,201 @@ def _log_det_expm(A, nd, B, theta):
     return out, big
 
 
+def _abs1(z):
+    return abs(z.real) + abs(z.imag)
+
+
+def _eig_one(A, w, V):
+    """Eigen-decomposition of one complex matrix (n, n) in place of w (n,) and V (n, n):
+    Householder Hessenberg reduction, implicit single-shift QR with Wilkinson shifts
+    (Golub & Van Loan, Matrix Computations, algorithms 7.4.2 and 7.5.1) and the
+    eigenvectors of the triangular Schur form by back substitution; columns of unit
+    norm. Returns the largest relative residual ``|A v - w v| / |A|`` (inf if the QR
+    iteration did not converge)."""
+    n = A.shape[0]
+    H = A.copy()
+    Z = np.zeros((n, n), dtype=np.complex128)
+    for i in range(n):
+        Z[i, i] = 1.0
+    anorm = 0.0
+    for i in range(n):
+        for j in range(n):
+            anorm = max(anorm, _abs1(A[i, j]))
+    if anorm == 0.0:
+        for i in range(n):
+            w[i] = 0.0
+        V[:, :] = Z
+        return 0.0
+    v = np.empty(n, dtype=np.complex128)
+    for k in range(n - 2):  # H = Q^H A Q upper Hessenberg, Z = Q
+        alpha = 0.0
+        for i in range(k + 1, n):
+            alpha += H[i, k].real ** 2 + H[i, k].imag ** 2
+        alpha = np.sqrt(alpha)
+        if alpha == 0.0:
+            continue
+        x0 = H[k + 1, k]
+        phase = x0 / abs(x0) if x0 != 0 else 1.0 + 0j
+        m = n - k - 1
+        for i in range(m):
+            v[i] = H[k + 1 + i, k]
+        v[0] += phase * alpha
+        vv = 0.0
+        for i in range(m):
+            vv += v[i].real ** 2 + v[i].imag ** 2
+        for j in range(n):  # H <- P H, P = I - 2 v v^H / v^H v on rows k+1..
+            s = 0j
+            for i in range(m):
+                s += v[i].conjugate() * H[k + 1 + i, j]
+            s *= 2.0 / vv
+            for i in range(m):
+                H[k + 1 + i, j] -= s * v[i]
+        for i in range(n):  # H <- H P and Z <- Z P
+            s = 0j
+            t = 0j
+            for j in range(m):
+                s += H[i, k + 1 + j] * v[j]
+                t += Z[i, k + 1 + j] * v[j]
+            s *= 2.0 / vv
+            t *= 2.0 / vv
+            for j in range(m):
+                H[i, k + 1 + j] -= s * v[j].conjugate()
+                Z[i, k + 1 + j] -= t * v[j].conjugate()
+        for i in range(k + 2, n):
+            H[i, k] = 0.0
+    eps = 2.220446049250313e-16
+    hi = n - 1
+    its = 0
+    while hi > 0:
+        lo = hi
+        while lo > 0:  # the active block ends at a negligible subdiagonal entry
+            if _abs1(H[lo, lo - 1]) <= eps * (_abs1(H[lo - 1, lo - 1]) + _abs1(H[lo, lo])):
+                H[lo, lo - 1] = 0.0
+                break
+            lo -= 1
+        if lo == hi:  # one eigenvalue converged
+            hi -= 1
+            its = 0
+            continue
+        its += 1
+        if its > 60:
+            return np.inf
+        a, b = H[hi - 1, hi - 1], H[hi - 1, hi]
+        c, d = H[hi, hi - 1], H[hi, hi]
+        if its % 10 == 0:  # exceptional shift (LAPACK zlahqr)
+            mu = d + 0.75 * abs(c)
+        else:  # Wilkinson: the eigenvalue of the trailing 2x2 closer to d
+            half = 0.5 * (a - d)
+            disc = np.sqrt(half * half + b * c)
+            mu1, mu2 = d + half + disc, d + half - disc
+            mu = mu1 if abs(mu1 - d) < abs(mu2 - d) else mu2
+        x = H[lo, lo] - mu
+        y = H[lo + 1, lo]
+        for k in range(lo, hi):  # chase the bulge with Givens rotations
+            if k > lo:
+                x = H[k, k - 1]
+                y = H[k + 1, k - 1]
+            ax = abs(x)
+            r = np.sqrt(ax * ax + y.real ** 2 + y.imag ** 2)
+            if r == 0.0:
+                continue
+            if x == 0:
+                cs, sn = 0.0, 1.0 + 0j
+            else:
+                cs, sn = ax / r, (x / ax) * y.conjugate() / r
+            for j in range(max(k - 1, 0), n):
+                h1, h2 = H[k, j], H[k + 1, j]
+                H[k, j] = cs * h1 + sn * h2
+                H[k + 1, j] = -sn.conjugate() * h1 + cs * h2
+            if k > lo:
+                H[k + 1, k - 1] = 0.0
+            for i in range(min(k + 3, hi + 1)):
+                h1, h2 = H[i, k], H[i, k + 1]
+                H[i, k] = cs * h1 + sn.conjugate() * h2
+                H[i, k + 1] = -sn * h1 + cs * h2
+            for i in range(n):
+                z1, z2 = Z[i, k], Z[i, k + 1]
+                Z[i, k] = cs * z1 + sn.conjugate() * z2
+                Z[i, k + 1] = -sn * z1 + cs * z2
+    for i in range(n):
+        w[i] = H[i, i]
+    y = np.empty(n, dtype=np.complex128)
+    small = eps * anorm
+    for i in range(n):  # (T - w_i) y = 0 with y_i = 1, then v_i = Z y
+        for j in range(n):
+            y[j] = 0.0
+        y[i] = 1.0
+        for j in range(i - 1, -1, -1):
+            s = 0j
+            for m in range(j + 1, i + 1):
+                s += H[j, m] * y[m]
+            den = H[j, j] - w[i]
+            if abs(den) < small:
+                den = small
+            y[j] = -s / den
+        nrm = 0.0
+        for r in range(n):
+            s = 0j
+            for j in range(i + 1):
+                s += Z[r, j] * y[j]
+            V[r, i] = s
+            nrm += s.real ** 2 + s.imag ** 2
+        nrm = np.sqrt(nrm)
+        for r in range(n):
+            V[r, i] /= nrm
+    worst = 0.0
+    for i in range(n):
+        res = 0.0
+        for r in range(n):
+            s = -w[i] * V[r, i]
+            for j in range(n):
+                s += A[r, j] * V[j, i]
+            res = max(res, _abs1(s))
+        worst = max(worst, res / anorm)
+    return worst
+
+
+def _eig_stack(A):
+    m, n = A.shape[0], A.shape[1]
+    w = np.empty((m, n), dtype=np.complex128)
+    V = np.empty((m, n, n), dtype=np.complex128)
+    res = np.empty(m)
+    for q in range(m):
+        res[q] = _eig_one(A[q], w[q], V[q])
+    return w, V, res
+
+
 if njit is not None:
     _matmul = njit(cache=True)(_matmul)
     _eliminate = njit(cache=True)(_eliminate)
     _solve_inplace = njit(cache=True)(_solve_inplace)
     _logdet_block = njit(cache=True)(_logdet_block)
     _log_det_expm_jit = njit(cache=True)(_log_det_expm)
+    _abs1 = njit(cache=True, inline="always")(_abs1)
+    _eig_one = njit(cache=True)(_eig_one)
+    _eig_stack = njit(cache=True)(_eig_stack)
 
     def log_det_expm(A: np.ndarray, n_disp: int) -> tuple[np.ndarray, np.ndarray]:
-        """(log det Phi_ff, max |Phi|) for a stack of complex operators (..., n, n)."""
-        A = np.ascontiguousarray(A, dtype=np.complex128)
+        """(log det Phi_ff, max |Phi|) for a stack of operators (..., n, n): real ones
+        (in vacuo, static) in real arithmetic, others in complex."""
+        A = np.ascontiguousarray(A, dtype=np.complex128 if np.iscomplexobj(A) else float)
         shape = A.shape[:-2]
         flat = A.reshape(-1, A.shape[-2], A.shape[-1])
         L, big = _log_det_expm_jit(flat, n_disp, _B, _THETA13)
         return L.reshape(shape), big.reshape(shape)
+
+    def eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Eigenvalues (..., n) and unit eigenvectors (columns, (..., n, n)) of a stack of
+        small complex matrices, as `numpy.linalg.eig` (in another order) but ~2x faster
+        for n ~ 10: LAPACK's per-call cost dominates there. A matrix whose residual is not
+        at rounding level (EIG_RESIDUAL) is handed to LAPACK."""
+        A = np.ascontiguousarray(A, dtype=np.complex128)
+        flat = A.reshape(-1, A.shape[-2], A.shape[-1])
+        w, V, res = _eig_stack(flat)
+        bad = ~(res <= EIG_RESIDUAL)
+        if np.any(bad):
+            w[bad], V[bad] = np.linalg.eig(flat[bad])
+        return w.reshape(A.shape[:-1]), V.reshape(A.shape)
 else:  # pragma: no cover
     log_det_expm = None
+    eig = np.linalg.eig

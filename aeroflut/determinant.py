@@ -140,7 +140,7 @@ def null_solution(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
 
 def null_solutions(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
     """`null_solution` for a stack of operators A (m, n, n) at once: (m, n, len(eta))."""
-    A = np.asarray(A, dtype=complex)
+    A = np.asarray(A)  # a real A (in vacuo) keeps LAPACK's faster real eigensolver
     eta = np.asarray(eta, dtype=float)
     _, trusted, (w, V, M) = _eig_path(A, n_disp)
     eye = np.eye(A.shape[-1])
@@ -148,7 +148,7 @@ def null_solutions(A: np.ndarray, n_disp: int, eta: np.ndarray) -> np.ndarray:
     end = np.where(w.real > 0, 1.0, 0.0)
     with np.errstate(all="ignore"):  # the untrusted ones are replaced below
         E = np.exp(w[:, None, :] * (eta[None, :, None] - end[:, None, :]))  # (m, n_eta, n)
-        Y = np.einsum("mij,mej->mie", V, c[:, None, :] * E)
+        Y = np.einsum("mij,mej->mie", V, c[:, None, :] * E).astype(complex, copy=False)
     for i in np.flatnonzero(~trusted):
         W, T, n1, n2, Mi = _schur_path(A[i], n_disp)[1]
         Y[i] = block_solution(W, T, n1, n2, np.linalg.svd(Mi)[2][-1].conj(), eta)

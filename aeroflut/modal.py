@@ -14,6 +14,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from ._kernels import eig
 from .aero import harmonic_load_rows
 from .determinant import null_solutions
 from .errors import SolverError
@@ -72,12 +73,15 @@ class ModalModel:
 
         ``p = omega^2 / (1 + i g)`` [rad^2/s^2] as in the exact harmonic problem (MODEL.md
         section 6) projected on the modes. Returns p (n_k, N) and the eigenvectors
-        (n_k, N, N) (columns, unit norm), in LAPACK's order.
+        (n_k, N, N) (columns, unit norm), in no particular order.
         """
         B = self.mass + self.aero_mass(np.asarray(k, dtype=float))
-        K = np.broadcast_to(self.stiffness.astype(complex), B.shape)
-        p, X = np.linalg.eig(np.linalg.solve(B, K))
-        return p, X / np.linalg.norm(X, axis=-2, keepdims=True)
+        # K is diagonal: with D = K^(-1/2), B q = (1/p) K q is the standard problem
+        # (D B D) r = (1/p) r, r = q / D, without a solve and nearly symmetric (M = I)
+        d = 1 / np.sqrt(np.diag(self.stiffness))
+        mu, R = eig(B * d[:, None] * d[None, :])
+        X = R * d[:, None]
+        return 1 / mu, X / np.linalg.norm(X, axis=-2, keepdims=True)
 
 
 #: models kept by `modal_model` (keyed by the structure and the natural frequencies)

@@ -156,7 +156,9 @@ def natural_frequencies(
 
 def _continued(det: Determinant, guess: np.ndarray, omega_h: float) -> ModesResult | None:
     """The roots continued from ``guess`` by a batched secant, or None if doubtful."""
-    f = lambda w: det(w * w)  # noqa: E731
+    # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
+    # iterates only gain rounding-level imaginary parts from the log's phase
+    f = lambda w: det((w * w).real)  # noqa: E731
     w, conv = secant_log_batch(f, guess, guess * (1 + 1e-7), rtol=1e-10)
     w = w.real
     ok = (np.all(conv) and np.all(w > 0) and np.all(np.diff(w) > 1e-6 * w[1:])

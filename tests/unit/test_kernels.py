@@ -1,0 +1,63 @@
+"""The compiled kernels of aeroflut._kernels against LAPACK (numpy)."""
+
+import numpy as np
+import pytest
+
+from aeroflut import _kernels, load_config
+from aeroflut.modes import modal_operator
+from tests.helpers import CONFIGS
+
+pytestmark = pytest.mark.skipif(_kernels.njit is None, reason="numba not installed")
+
+
+def _matched(w, w_ref):
+    """Largest distance from each eigenvalue of w to the nearest one of w_ref."""
+    return np.abs(w[..., :, None] - w_ref[..., None, :]).min(axis=-1).max()
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 6, 10, 16])
+def test_eig_equals_lapack_on_random_matrices(n):
+    rng = np.random.default_rng(n)
+    A = rng.standard_normal((50, n, n)) + 1j * rng.standard_normal((50, n, n))
+    w, V = _kernels.eig(A)
+    scale = np.abs(A).max(axis=(1, 2))
+    assert _matched(w, np.linalg.eigvals(A)) < 1e-13 * scale.max()
+    assert _matched(np.linalg.eigvals(A), w) < 1e-13 * scale.max()
+    assert np.allclose(np.linalg.norm(V, axis=-2), 1.0, rtol=1e-14)
+    residual = np.abs(A @ V - V * w[:, None, :]).max(axis=(1, 2)) / scale
+    assert residual.max() < 1e-13
+
+
+@pytest.mark.parametrize("A", [
+    np.zeros((4, 4)),  # all zero
+    np.diag([3.0, -1.0, 2.0]),  # already triangular
+    np.triu(np.ones((5, 5))),  # defective: one eigenvalue, one eigenvector
+    np.array([[0.0, 1.0], [-1.0, 0.0]]),  # a real rotation: +-i
+    np.eye(6, k=1) + np.eye(6, k=-5),  # cyclic shift: the 6th roots of unity
+    np.kron(np.eye(2), [[1.0, 1e-8], [0.0, 1.0 + 1e-9]]),  # close pairs
+])
+def test_eig_special_matrices(A):
+    w, V = _kernels.eig(A.astype(complex))
+    assert _matched(w, np.linalg.eigvals(A)) < 1e-7  # defective: sqrt(eps) sensitivity
+    assert np.abs(A @ V - V * w).max() <= 1e-13 * max(np.abs(A).max(), 1.0)
+
+
+def test_eig_hands_doubtful_matrices_to_lapack(monkeypatch):
+    """A residual above EIG_RESIDUAL sends the matrix to numpy.linalg.eig."""
+    rng = np.random.default_rng(7)
+    A = rng.standard_normal((3, 5, 5)) + 0j
+    monkeypatch.setattr(_kernels, "EIG_RESIDUAL", -1.0)  # nothing passes
+    w, V = _kernels.eig(A)
+    w_ref, V_ref = np.linalg.eig(A)
+    assert np.array_equal(w, w_ref) and np.array_equal(V, V_ref)
+
+
+def test_real_determinant_kernel_equals_complex():
+    """A real stack (in vacuo) in real arithmetic gives the bits of the complex kernel."""
+    op = modal_operator(load_config(CONFIGS / "goland.yaml", ["structure.warping=restrained"]))
+    A = op.matrix(np.geomspace(10.0, 1e5, 40))
+    assert not np.iscomplexobj(A)
+    L, big = _kernels.log_det_expm(A, op.n_disp)
+    Lc, bigc = _kernels.log_det_expm(A.astype(complex), op.n_disp)
+    assert np.array_equal(np.exp(L - Lc), np.ones(len(L)))  # equal up to 2 pi i
+    assert np.array_equal(L.real, Lc.real) and np.array_equal(big, bigc)
