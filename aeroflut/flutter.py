@@ -28,7 +28,7 @@ from .determinant import Determinant, log_det, log_det_direct, null_solution
 from .errors import ConfigError, SolverError
 from .modal import modal_model
 from .modes import ModesResult, natural_frequencies
-from .operator import Operator, OperatorFactory, mass_rows
+from .operator import Operator, mass_rows, operator_factory
 from .roots import secant_log, secant_log_batch
 from .wing import SEARCHES, Wing
 
@@ -157,7 +157,7 @@ class _FlutterProblem:
         self.wing = wing
         self.n_det = 0
         self._ms = mass_rows(wing)
-        self._build = OperatorFactory(wing)
+        self._build = operator_factory(wing)
 
     def operator(self, k: float, density_factor: float = 1.0) -> Operator:
         if not (np.isfinite(k) and k > 0):
@@ -177,14 +177,23 @@ class _FlutterProblem:
 
         return f
 
+    def p_terms(self, ks) -> np.ndarray:
+        """``A1`` (len(ks), n, n) of the operators at the reduced frequencies ``ks`` (one
+        batched aerodynamic call; ``A0`` is the structure's, `operator.OperatorFactory`)."""
+        ks = np.asarray(ks, dtype=float)
+        if not np.all(np.isfinite(ks) & (ks > 0)):
+            raise SolverError(f"reduced frequency k = {ks!r} left the range k > 0")
+        w = self.wing
+        rows = harmonic_load_rows(ks, w.semichord, w.elastic_axis, w.sweep, w.density)
+        return self._build.p_term(self._ms + np.moveaxis(rows, -1, 0))
+
     def logdet_points(self, ks, ps, *, precise: bool = True) -> np.ndarray:
         """log det D at the pairs (k_i, p_i) in one batched call: the scaled basis (full
         accuracy) if ``precise``, else the direct kernel where it applies."""
-        built: dict[float, Operator] = {}
-        ops = [built[k] if k in built else built.setdefault(k, self.operator(k)) for k in ks]
-        A = np.stack([op.A0 + p * op.A1 for op, p in zip(ops, ps, strict=True)])
+        k_unique, where = np.unique(ks, return_inverse=True)
+        A = self._build.A0 + np.asarray(ps)[:, None, None] * self.p_terms(k_unique)[where]
         self.n_det += len(ps)
-        return (log_det if precise else log_det_direct)(A, ops[0].n_disp)
+        return (log_det if precise else log_det_direct)(A, self._build.n_disp)
 
     def solve(self, k: float, guess: complex, density_factor: float = 1.0):
         f = self.logdet(k, density_factor)
@@ -209,13 +218,11 @@ class _FlutterProblem:
     def solve_points(self, ks, guesses: np.ndarray, rtol: float = 1e-4):
         """`solve_batch` for one eigenvalue near each guess, each at its own k (one batched
         call per secant iteration over all of them)."""
-        ops = [self.operator(k) for k in ks]
-        A0 = np.stack([op.A0 for op in ops])
-        A1 = np.stack([op.A1 for op in ops])
+        A0, A1, nd = self._build.A0, self.p_terms(ks), self._build.n_disp
 
         def f(p, i):
             self.n_det += p.size
-            return log_det_direct(A0[i] + p[:, None, None] * A1[i], ops[0].n_disp)
+            return log_det_direct(A0 + p[:, None, None] * A1[i], nd)
 
         g = np.asarray(guesses, dtype=complex)
         return secant_log_batch(f, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol, indexed=True)
@@ -341,10 +348,9 @@ def _newton_crossing(prob: _FlutterProblem, k0: float, omega0: float, bounds,
         # secant derivatives of f divided by f, (f(x + dx) - f(x)) / (dx f(x)): exact
         # ratios, so a step comparable to the distance to the root stays a plain secant
         J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
-        Jr = np.array([J.real, J.imag])
-        if not np.all(np.isfinite(Jr)) or abs(np.linalg.det(Jr)) == 0:
+        step = _newton_step(J)
+        if step is None:
             return None
-        step = np.linalg.solve(Jr, np.array([-1.0, 0.0]))
         # damp wild steps: at most 20 % of the current point
         x = x + step / max(1.0, np.max(np.abs(step / x)) / 0.2)
         if not (bounds[0] <= x[0] <= bounds[1] and x[1] > 0):
@@ -365,8 +371,18 @@ def _polish(prob: _FlutterProblem, x: np.ndarray) -> np.ndarray:
     dk, dw = 1e-7 * k, 1e-7 * w
     L0, Lw, Lk = prob.logdet_points([k, k, k + dk], [w * w, (w + dw) ** 2, w * w])
     J = np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
-    step = np.linalg.solve(np.array([J.real, J.imag]), np.array([-1.0, 0.0]))
-    return x0 + step if np.all(np.abs(step) <= 1e-8 * np.abs(x0)) else x
+    step = _newton_step(J)
+    return x0 + step if step is not None and np.all(np.abs(step) <= 1e-8 * np.abs(x0)) else x
+
+
+def _newton_step(J: np.ndarray) -> np.ndarray | None:
+    """The real step dx with ``J . dx = -1`` (J = grad f / f, complex (2,)): the Newton
+    step of f = 0 in the real pair (k, omega), by Cramer's rule. None if singular."""
+    (a, b), (c, d) = J.real, J.imag
+    det = a * d - b * c
+    if not (np.isfinite(det) and det != 0):
+        return None
+    return np.array([-d / det, c / det])
 
 
 def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
@@ -407,7 +423,7 @@ def _refine_crossing(prob: _FlutterProblem, br: Branch, j: int):
 
 
 #: in-vacuo modes in the basis of the modal search beyond the branches reported [-]
-MODAL_EXTRA = 4
+MODAL_EXTRA = 3
 #: reduced frequencies per decade of the modal V-g grid (subdivided where needed) [-]
 MODAL_PER_DECADE = 12
 #: a modal V-g step is subdivided while an eigenvector correlation is below this [-]

@@ -136,17 +136,20 @@ def modal_model(wing: Wing, n_modes: int = 8, *, n_quad: int = N_QUAD,
         i = int(np.argmax(imag > 1e-6))
         raise SolverError(f"p-k: in-vacuo mode {i + 1} is not real (not a mode?)")
     shapes = S.real
-    h, th = shapes[:, 0], shapes[:, 1]
-    integ = lambda f, g: np.einsum("iq,jq,q->ij", f, g, weights)  # noqa: E731
-    M = m * integ(h, h) - sa * (integ(h, th) + integ(th, h)) + ia * integ(th, th)
+    nm, nq = len(omega), len(weights)
+    # every shape integral at once: proj[r, c, i, j] = int u_r,i w_c,j dy with the
+    # virtual displacements u = [h, theta] (one matrix product over the nodes)
+    u = shapes[:, :2] * weights  # (N, 2, nq)
+    proj = (u.reshape(2 * nm, nq) @ shapes.reshape(4 * nm, nq).T).reshape(nm, 2, nm, 4)
+    proj = proj.transpose(1, 3, 0, 2)
+    M = m * proj[0, 0] - sa * (proj[0, 1] + proj[1, 0]) + ia * proj[1, 1]
     scale = 1 / np.sqrt(np.diag(M))
     shapes = shapes * scale[:, None, None]
+    proj = np.ascontiguousarray(proj * np.outer(scale, scale))
     M = M * np.outer(scale, scale)
     d = np.sqrt(np.diag(M))
-    off = np.abs(M / np.outer(d, d) - np.eye(len(omega)))
+    off = np.abs(M / np.outer(d, d) - np.eye(nm))
     K = np.diag(omega**2 * np.diag(M))
-    u = shapes[:, :2]  # [h, theta] (N, 2, nq): the virtual displacements
-    proj = np.einsum("irq,jcq,q->rcij", u, shapes, weights)
     for a in (omega, M, K, y, weights, shapes, proj):
         a.setflags(write=False)  # shared by every model taken from the cache
     model = ModalModel(

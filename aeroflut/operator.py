@@ -159,10 +159,33 @@ class OperatorFactory:
         """The operator whose p-term is ``N' = -p load_rows[0] @ w``, ``T' = -p load_rows[1]
         @ w``: `mass_rows` (+ `aero.harmonic_load_rows`) for dynamics,
         `aero.static_load_rows` for divergence."""
-        return Operator(A0=self.A0, A1=self.E @ load_rows @ self.observe,
-                        n_disp=self.n_disp, scale=self.scale, observe=self.observe)
+        return Operator(A0=self.A0, A1=self.p_term(load_rows), n_disp=self.n_disp,
+                        scale=self.scale, observe=self.observe)
+
+    def p_term(self, load_rows: np.ndarray) -> np.ndarray:
+        """``A1`` of `__call__` for load rows (..., 2, 4) (stacked: several k at once)."""
+        return self.E @ load_rows @ self.observe
+
+
+#: (wing, its factory) of the last wing asked for: a sweep point builds the in-vacuo, the
+#: flutter and the static operators of one wing (a tuple is replaced atomically: threads)
+_LAST: tuple = (None, None)
+
+
+def operator_factory(wing: Wing) -> OperatorFactory:
+    """`OperatorFactory` of the wing, reused while the same wing object is asked again
+    (wings are frozen; the factory's arrays are read-only)."""
+    global _LAST
+    last = _LAST
+    if last[0] is wing:
+        return last[1]
+    factory = OperatorFactory(wing)
+    for a in (factory.A0, factory.observe, factory.E, factory.scale):
+        a.setflags(write=False)
+    _LAST = (wing, factory)
+    return factory
 
 
 def build_operator(wing: Wing, load_rows: np.ndarray) -> Operator:
     """Assemble ``A(p) = A0 + p A1`` (MODEL.md section 5); see `OperatorFactory`."""
-    return OperatorFactory(wing)(load_rows)
+    return operator_factory(wing)(load_rows)
