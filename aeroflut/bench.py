@@ -12,7 +12,8 @@ baseline. Each of these runs cold, as on a fresh process (no cached natural freq
 (`study.sweep_point`: flutter onset and divergence, continued from the previous point),
 the points taken in order from a cold start.
 
-* ms/point : median wall time of one solution [ms] (one process: per point per core)
+* ms/point : median wall time of one solution [ms] (one process: per point per core; for
+  a sweep, the median over its points in the fastest of SWEEP_PASSES passes)
 * det/point : determinant evaluations per solution (``n_det``; for p-k only the
   natural-frequency search evaluates determinants), mean over the points of a sweep
 * ms/det : median time of one ``determinant.log_det`` on the case's operator at its
@@ -57,6 +58,8 @@ CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 PK_TOLERANCE = 1e-3
 #: mode counts tried, in order, to reach PK_TOLERANCE
 PK_MODES = (2, 3, 4, 5, 6, 8, 10, 12)
+#: cold passes over a sweep; the least disturbed (fastest) median is reported
+SWEEP_PASSES = 3
 
 
 @dataclass(frozen=True)
@@ -165,24 +168,28 @@ def _single(case: Case, repeats: int) -> list[dict]:
 
 def _sweep(case: Case, short: bool) -> list[dict]:
     """The points of a sweep in order, each as `study.sweep_point` computes it (flutter
-    onset and divergence, continued from the previous point), from a cold start; the
-    error column is the largest flutter-speed difference to the exact tracking, checked on
-    every tenth point."""
+    onset and divergence, continued from the previous point), from a cold start, in
+    SWEEP_PASSES passes: the median time per point of the fastest pass (as `timeit`: the
+    others were disturbed by the machine). The error column is the largest flutter-speed
+    difference to the exact tracking, checked on every tenth point."""
     key, full, few = case.sweep
     values = few if short else full
     wings = [case.wing({key: v}) for v in values]
     if not short:
         sweep_point(wings[0])  # warm-up (compilation, imports)
-    clear_cache()
-    modal.clear_cache()
-    reset_continuation()
-    times, dets, points = [], [], []
-    for w in wings:
-        t0 = time.perf_counter()
-        fr, dr = sweep_point(w)
-        times.append(time.perf_counter() - t0)
-        dets.append(fr.n_det + dr.n_det)
-        points.append(fr.flutter)
+    medians = []
+    for _ in range(1 if short else SWEEP_PASSES):
+        clear_cache()
+        modal.clear_cache()
+        reset_continuation()
+        times, dets, points = [], [], []
+        for w in wings:
+            t0 = time.perf_counter()
+            fr, dr = sweep_point(w)
+            times.append(time.perf_counter() - t0)
+            dets.append(fr.n_det + dr.n_det)
+            points.append(fr.flutter)
+        medians.append(statistics.median(times))
     err, t_exact = 0.0, []
     for w, p in list(zip(wings, points, strict=True))[::10]:
         t0 = time.perf_counter()
@@ -194,7 +201,7 @@ def _sweep(case: Case, short: bool) -> list[dict]:
             err = max(err, abs(p.speed / ref.speed - 1))
     w, f = next((w, p) for w, p in zip(wings, points, strict=True) if p is not None)
     t_det = det_time(w, f.reduced_frequency, f.frequency)
-    t_point = statistics.median(times)
+    t_point = min(medians)
     return [_row(f"{case.name}, {len(values)} pts", "sweep point", len(values), t_point,
                  statistics.mean(dets), t_det, err, statistics.median(t_exact))]
 

@@ -185,12 +185,13 @@ def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
     final refinements of the solvers use `log_det` throughout.
     """
     A = np.asarray(A)
-    if not np.all(np.isfinite(A)):
-        raise SolverError("the ODE operator has non-finite entries")
     if log_det_expm is not None:  # the compiled kernel (aeroflut._kernels)
+        # a non-finite A gives a non-finite Phi: `log_det` then raises SolverError
         L, big = log_det_expm(A, n_disp)
-        direct = np.isfinite(big) & (big < GROWTH_MAX)
+        direct = big < GROWTH_MAX  # False for nan
     else:
+        if not np.isfinite(A).all():
+            raise SolverError("the ODE operator has non-finite entries")
         with np.errstate(all="ignore"):
             Phi = expm(A)
             big = np.max(np.abs(Phi), axis=(-2, -1))
@@ -200,7 +201,7 @@ def log_det_direct(A: np.ndarray, n_disp: int) -> np.ndarray:
             sign, logabs = np.linalg.slogdet(Phi[direct][..., n_disp:, n_disp:])
             with np.errstate(divide="ignore"):
                 L[direct] = np.log(sign.astype(complex)) + logabs
-    if not np.all(direct):
+    if not direct.all():
         L[~direct] = log_det(A[~direct], n_disp)
     return L
 
