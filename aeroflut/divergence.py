@@ -11,6 +11,7 @@ divergence in that range: a status, not an error.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -71,6 +72,17 @@ def _qn_from_lambda(wing: Wing, lam: np.ndarray) -> np.ndarray:
     return (lam * np.cos(wing.sweep)) ** 2 * ckk / (wing.chord * wing.semispan**3)
 
 
+@lru_cache(maxsize=8)
+def _lambda_grid(lam_max: float) -> np.ndarray:
+    """The scan of lambda_div: steps of 4 % (at least 0.02) from 1e-3 up to lam_max."""
+    lam = [1e-3]
+    while lam[-1] < lam_max:
+        lam.append(min(lam[-1] + max(0.02, 0.04 * lam[-1]), lam_max))
+    grid = np.array(lam)
+    grid.setflags(write=False)
+    return grid
+
+
 def divergence(wing: Wing, *, lambda_div_max: float | None = None) -> DivergenceResult:
     """Divergence dynamic pressure and speed of the wing (MODEL.md section 6).
 
@@ -81,10 +93,7 @@ def divergence(wing: Wing, *, lambda_div_max: float | None = None) -> Divergence
     # hand every evaluation to the Schur path; the direct kernel is exact here to ~1e-15
     # in q_n (tests/validation) and falls back to the scaled basis where expm grows
     det = Determinant(static_operator(wing), direct=True)
-    lam = [1e-3]
-    while lam[-1] < lam_max:
-        lam.append(min(lam[-1] + max(0.02, 0.04 * lam[-1]), lam_max))
-    lam = np.array(lam)
+    lam = _lambda_grid(lam_max)
     # scan in blocks so that a low divergence costs few evaluations
     root = None
     l_prev = None

@@ -20,6 +20,7 @@ exactly instead, so the answer is always an exact root of the same branches.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -463,6 +464,15 @@ def _tracked_crossings(prob: _FlutterProblem, omegas, opts, labels=None):
     return branches, crossings, notes, worst
 
 
+@lru_cache(maxsize=16)
+def _modal_grid(k_max: float, k_min: float) -> np.ndarray:
+    """MODAL_PER_DECADE reduced frequencies per decade from k_max down to k_min."""
+    m = max(int(np.ceil(MODAL_PER_DECADE * np.log10(k_max / k_min))), 1)
+    ks = np.geomspace(k_max, k_min, m + 1)
+    ks.setflags(write=False)
+    return ks
+
+
 def _modal_branches(model, opts) -> tuple[np.ndarray, np.ndarray, float]:
     """The first ``n_modes`` modal V-g branches p(k) on a grid of decreasing k.
 
@@ -474,8 +484,7 @@ def _modal_branches(model, opts) -> tuple[np.ndarray, np.ndarray, float]:
     from scipy.optimize import linear_sum_assignment
 
     n = opts.n_modes
-    m = max(int(np.ceil(MODAL_PER_DECADE * np.log10(opts.k_max / opts.k_min))), 1)
-    ks = np.geomspace(opts.k_max, opts.k_min, m + 1)
+    ks = _modal_grid(opts.k_max, opts.k_min)
     p, X = model.harmonic_eigenvalues(ks)
     for _ in range(8):
         C = np.abs(np.swapaxes(X[:-1].conj(), 1, 2) @ X[1:]) ** 2  # correlations
