@@ -72,29 +72,28 @@ def secant_log_batch(
     l0, l1 = np.split(call(np.concatenate([p0, p1]), np.concatenate([every, every])), 2)
     done = np.zeros(p0.shape, bool)
     out = p1.copy()
-    active = np.flatnonzero(~done)
+    # the unconverged ones only: positions, the last two iterates and their log values
+    idx, a0, a1, m0, m1 = every, p0, p1, l0, l1
     for _ in range(maxiter):
-        d = l0[active] - l1[active]
+        d = m0 - m1
         with np.errstate(all="ignore"):
             r = np.exp(np.minimum(d.real, 700.0) + 1j * np.angle(np.exp(1j * d.imag)))
-            p2 = p1[active] - (p1[active] - p0[active]) / (1 - r)
+            p2 = a1 - (a1 - a0) / (1 - r)
         bad = ~np.isfinite(p2)
-        conv = ~bad & (np.abs(p2 - p1[active]) <= rtol * np.abs(p2))
-        out[active] = np.where(bad, p1[active], p2)
-        done[active[conv]] = True
+        conv = ~bad & (np.abs(p2 - a1) <= rtol * np.abs(p2))
+        out[idx] = np.where(bad, a1, p2)
+        done[idx[conv]] = True
         keep = ~bad & ~conv
-        active, p2 = active[keep], p2[keep]
-        if active.size == 0:
+        if not keep.any():
             break
-        p0[active], l0[active] = p1[active], l1[active]
-        p1[active] = p2
-        l1[active] = call(p2, active)
-        exact = ~np.isfinite(l1[active].real) & (l1[active].real < 0)
-        out[active[exact]] = p2[exact]
-        done[active[exact]] = True
-        active = active[~exact]
-        if active.size == 0:
-            break
+        idx, a0, m0, a1 = idx[keep], a1[keep], m1[keep], p2[keep]
+        m1 = call(a1, idx)
+        exact = ~np.isfinite(m1.real) & (m1.real < 0)  # landed exactly on a root
+        if exact.any():
+            done[idx[exact]] = True
+            idx, a0, m0, a1, m1 = (x[~exact] for x in (idx, a0, m0, a1, m1))
+            if idx.size == 0:
+                break
     return out, done
 
 
