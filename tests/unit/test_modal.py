@@ -26,3 +26,21 @@ def test_aerodynamic_changes_reuse_the_structure_and_nothing_else():
     stiffer = aeroflut.load_config(CONFIGS / "goland.yaml", {"structure.beam.GJ": 1.2e6})
     c = modal.modal_model(stiffer, 4)
     assert c.frequencies[1] != pytest.approx(fresh.frequencies[1], rel=1e-3)
+
+
+@pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml", "composite_fsw.yaml"])
+def test_harmonic_eigenvalues_solve_the_generalized_problem(config):
+    """``K q = p (M + Q(k)) q``, solved as the standard problem D (M + Q) D r = r / p:
+    the eigenpairs of the generalized problem (scipy), unit vectors, small residuals."""
+    from scipy.linalg import eigvals
+
+    model = modal.modal_model(aeroflut.load_config(CONFIGS / config), 9)
+    k = np.geomspace(10, 0.01, 13)
+    p, X = model.harmonic_eigenvalues(k)
+    B = model.mass + model.aero_mass(k)
+    for j in range(len(k)):
+        ref = eigvals(model.stiffness, B[j])
+        assert np.abs(p[j][:, None] - ref[None, :]).min(axis=1).max() < 1e-11 * np.abs(p[j]).max()
+        residual = model.stiffness @ X[j] - B[j] @ X[j] * p[j]
+        assert np.abs(residual).max() < 1e-11 * np.abs(model.stiffness).max()
+    assert np.allclose(np.linalg.norm(X, axis=-2), 1.0, rtol=1e-14)
