@@ -465,9 +465,9 @@ def _tracked_crossings(prob: _FlutterProblem, omegas, opts, labels=None):
 
 
 @lru_cache(maxsize=16)
-def _modal_grid(k_max: float, k_min: float) -> np.ndarray:
-    """MODAL_PER_DECADE reduced frequencies per decade from k_max down to k_min."""
-    m = max(int(np.ceil(MODAL_PER_DECADE * np.log10(k_max / k_min))), 1)
+def _modal_grid(k_max: float, k_min: float, per_decade: int) -> np.ndarray:
+    """``per_decade`` reduced frequencies per decade from k_max down to k_min."""
+    m = max(int(np.ceil(per_decade * np.log10(k_max / k_min))), 1)
     ks = np.geomspace(k_max, k_min, m + 1)
     ks.setflags(write=False)
     return ks
@@ -484,7 +484,7 @@ def _modal_branches(model, opts) -> tuple[np.ndarray, np.ndarray, float]:
     from scipy.optimize import linear_sum_assignment
 
     n = opts.n_modes
-    ks = _modal_grid(opts.k_max, opts.k_min)
+    ks = _modal_grid(opts.k_max, opts.k_min, MODAL_PER_DECADE)
     p, X = model.harmonic_eigenvalues(ks)
     for _ in range(8):
         C = np.abs(np.swapaxes(X[:-1].conj(), 1, 2) @ X[1:]) ** 2  # correlations
