@@ -48,6 +48,7 @@ import pickle
 import re
 import signal
 import sys
+import time
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from copy import deepcopy
@@ -64,6 +65,8 @@ __all__ = [
     "EXECUTORS",
     "SHORTCUTS",
     "apply_point",
+    "batch_size",
+    "evaluate_batch",
     "evaluate_point",
     "format_value",
     "get_key",
@@ -358,6 +361,28 @@ def evaluate_point(evaluate: Evaluate, index: int, config: dict) -> tuple[int, d
     return index, out
 
 
+#: wall time aimed at for one batch of points sent to a worker process [s]: long enough
+#: to make the inter-process cost (~1 ms a message) negligible, short enough that an
+#: interrupt loses little; batches hold 1 to BATCH_MAX points, sized from the last ones
+BATCH_SECONDS = 0.05
+BATCH_MAX = 32
+
+
+def batch_size(seconds_per_point: float, n_tasks: int, workers: int) -> int:
+    """Points in the next batch: about BATCH_SECONDS of work, between 1 and BATCH_MAX, and
+    at most a quarter of the tasks per worker (so that the workers share the end)."""
+    cap = max(1, min(BATCH_MAX, n_tasks // (4 * workers)))
+    return int(min(cap, max(1.0, BATCH_SECONDS / max(seconds_per_point, 1e-9))))
+
+
+def evaluate_batch(evaluate: Evaluate, batch: list[Task]) -> tuple[list[tuple[int, dict]], float]:
+    """`evaluate_point` on each ``(index, config)`` of ``batch``, in order (one message to
+    and from a worker); returns the results and the mean wall time per point [s]."""
+    t0 = time.perf_counter()
+    out = [evaluate_point(evaluate, index, config) for index, config in batch]
+    return out, (time.perf_counter() - t0) / max(len(batch), 1)
+
+
 def serial_executor(
     evaluate: Evaluate, tasks: Sequence[Task], jobs: int = 1
 ) -> Iterator[tuple[int, dict]]:
@@ -377,9 +402,12 @@ def process_executor(
     """Evaluate the tasks in a ``ProcessPoolExecutor`` of ``min(jobs, len(tasks))`` workers.
 
     ``evaluate`` and the configs are pickled to ``spawn``-ed workers, so ``evaluate``
-    must be a module-level function of an importable module.  At most ``2 * workers``
-    tasks are in flight.  If the consumer stops early (Ctrl-C, an error), the pending
-    tasks are cancelled and the workers terminated.
+    must be a module-level function of an importable module.  Tasks go out in batches of
+    consecutive points (`evaluate_batch`), sized by `batch_size` from the time per point
+    of the last batch (the first are single points); at most ``2 * workers`` batches are
+    in flight.  If
+    the consumer stops early (Ctrl-C, an error), the pending batches are cancelled and
+    the workers terminated.
 
     Raises:
         TypeError: if ``evaluate`` cannot be pickled.
@@ -403,10 +431,14 @@ def process_executor(
     todo = iter(tasks)
     pending: set[Future] = set()
     clean = False
+    size = 1
 
     def submit(n: int) -> None:
-        for index, config in itertools.islice(todo, n):
-            pending.add(pool.submit(evaluate_point, evaluate, index, config))
+        for _ in range(n):
+            batch = list(itertools.islice(todo, size))
+            if not batch:
+                return
+            pending.add(pool.submit(evaluate_batch, evaluate, batch))
 
     try:
         submit(2 * workers)
@@ -416,7 +448,9 @@ def process_executor(
             pending.update(still)
             # results first, so that an exception (KeyboardInterrupt) loses none of them
             for future in sorted(done, key=lambda f: f.exception() is not None):
-                yield future.result()
+                results, per_point = future.result()
+                size = batch_size(per_point, len(tasks), workers)
+                yield from results
             submit(2 * workers - len(pending))
         clean = True
     finally:

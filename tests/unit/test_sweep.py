@@ -357,6 +357,35 @@ def test_jobs_1_and_2_write_identical_files(tmp_path):
     assert one.read_bytes() == two.read_bytes()
 
 
+def test_batch_sizes():
+    """About BATCH_SECONDS of work per batch, 1 to BATCH_MAX points, a quarter of the
+    tasks per worker at most."""
+    from aeroflut.sweep import BATCH_MAX, BATCH_SECONDS, batch_size
+
+    assert batch_size(BATCH_SECONDS / 5, 10_000, 2) == 5
+    assert batch_size(1e-6, 10_000, 2) == BATCH_MAX
+    assert batch_size(10.0, 10_000, 2) == 1
+    assert batch_size(1e-6, 20, 2) == 2  # 20 tasks, 2 workers: 2 per batch at most
+    assert batch_size(1e-6, 3, 2) == 1
+
+
+def test_batches_evaluate_every_point_once_in_order(tmp_path):
+    """The pool's batches (fast points: many per batch) cover every point exactly once,
+    and `evaluate_batch` keeps the order of its points."""
+    from aeroflut.sweep import evaluate_batch, grid, process_executor
+
+    calls = tmp_path / "calls.txt"
+    params = [("sweep", list(range(40))), ("R", [0.0, 1.0, 2.0])]
+    configs = [apply_point(base_with(calls=str(calls)), p) for p in grid(params)]
+    tasks = list(enumerate(configs))
+    results = list(process_executor(ev.smooth, tasks, 2))
+    assert sorted(i for i, _ in results) == list(range(120))
+    assert len(calls.read_text().splitlines()) == 120
+    out, per_point = evaluate_batch(ev.smooth, tasks[:5])
+    assert [i for i, _ in out] == [0, 1, 2, 3, 4] and per_point > 0
+    assert dict(out) == {i: r for i, r in results if i < 5}
+
+
 def test_unpicklable_evaluate_needs_jobs_1(tmp_path):
     with pytest.raises(TypeError, match="module-level"):
         run_sweep(BASE, PARAMS, lambda c: {"v": 1.0}, tmp_path / "s.csv", jobs=2, progress=False)
