@@ -468,8 +468,11 @@ def process_executor(
 def dask_executor(scheduler: str) -> Executor:
     """An executor running the points on an existing Dask cluster (``tcp://HOST:PORT``).
 
-    The workers need aeroflut installed (the same version). Results stream back as
-    they finish, so CSV writing, resume and progress work as with the process pool.
+    The workers need aeroflut installed (the same version). Points go out in batches of
+    consecutive points (`evaluate_batch`; as many as `batch_size` allows for points of
+    unknown cost: at most BATCH_MAX, a quarter of the tasks per worker thread), since a
+    Dask task costs about a millisecond of scheduling. Results stream back as batches
+    finish, so CSV writing, resume and progress work as with the process pool.
     """
 
     def run(evaluate: Evaluate, tasks: Sequence[Task], jobs: int) -> Iterator[tuple[int, dict]]:
@@ -483,11 +486,13 @@ def dask_executor(scheduler: str) -> Executor:
         except OSError as exc:
             raise ConfigError("--scheduler", scheduler, f"cannot connect ({exc})") from None
         with client:
-            futures = [client.submit(evaluate_point, evaluate, index, config, pure=False)
-                       for index, config in tasks]
+            threads = max(1, sum(client.nthreads().values()))
+            size = batch_size(0.0, len(tasks), threads)
+            futures = [client.submit(evaluate_batch, evaluate, list(tasks[i:i + size]),
+                                     pure=False) for i in range(0, len(tasks), size)]
             try:
                 for fut in as_completed(futures):
-                    yield fut.result()
+                    yield from fut.result()[0]
             finally:
                 client.cancel(futures)
 

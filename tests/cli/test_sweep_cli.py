@@ -142,9 +142,10 @@ def test_study_command(tmp_path):
 
 
 def test_dask_cluster_gives_the_local_results(tmp_path):
-    """A real Dask scheduler and two worker processes on loopback: same CSV as local."""
+    """A real Dask scheduler and two worker processes on loopback: same CSV as local
+    (17 points: batches of 2 and a last one of 1)."""
     distributed = pytest.importorskip("distributed")
-    args = ("--param", "R", "--values", "0,50,100")
+    args = ("--param", "R", "--values", "0:100:17")
     local = tmp_path / "local.csv"
     sweep(local, *args, "--jobs", "1")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
