@@ -10,7 +10,7 @@ The modules, in the order data flows through them (each imports only earlier one
     config       YAML -> validated Wing (units, ranges, unknown keys)
     aero         Theodorsen / Barmby strip loads (harmonic and static)
     operator     the first-order ODE operator A(p) = A0 + p A1
-    _kernels     compiled (numba) expm + log det of small stacks, the hot loop
+    _kernels     compiled (numba) expm + log det and eig of small stacks, the hot loops
     determinant  the exact cantilever determinant, stable for stiff A
     roots        root finders and zero counts on log-determinants
     modes        natural frequencies (V = 0), none missed
