@@ -340,6 +340,8 @@ if njit is not None:
         for n ~ 10: LAPACK's per-call cost dominates there. A matrix whose residual is not
         at rounding level (EIG_RESIDUAL) is handed to LAPACK."""
         A = np.ascontiguousarray(A, dtype=np.complex128)
+        if not np.isfinite(A).all():
+            return np.linalg.eig(A)  # raises LinAlgError, as numpy does
         flat = A.reshape(-1, A.shape[-2], A.shape[-1])
         w, V, res = _eig_stack(flat)
         bad = ~(res <= EIG_RESIDUAL)

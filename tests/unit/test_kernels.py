@@ -61,3 +61,10 @@ def test_real_determinant_kernel_equals_complex():
     Lc, bigc = _kernels.log_det_expm(A.astype(complex), op.n_disp)
     assert np.array_equal(np.exp(L - Lc), np.ones(len(L)))  # equal up to 2 pi i
     assert np.array_equal(L.real, Lc.real) and np.array_equal(big, bigc)
+
+
+def test_eig_of_a_non_finite_matrix_raises_as_numpy():
+    A = np.eye(3, dtype=complex)
+    A[1, 2] = np.nan
+    with pytest.raises(np.linalg.LinAlgError):
+        _kernels.eig(A)
