@@ -160,14 +160,20 @@ class _FlutterProblem:
         self._ms = mass_rows(wing)
         self._build = operator_factory(wing)
 
-    def operator(self, k: float, density_factor: float = 1.0) -> Operator:
-        if not (np.isfinite(k) and k > 0):
+    def load_rows(self, ks, density_factor: float = 1.0) -> np.ndarray:
+        """Inertia plus aerodynamic mass rows (len(ks), 2, 4) at the reduced frequencies
+        ``ks`` (`mass_rows` + `aero.harmonic_load_rows`, one batched call) [kg/m, kg m/m]."""
+        ks = np.asarray(ks, dtype=float)
+        if not np.all(np.isfinite(ks) & (ks > 0)):
+            k = ks[~(np.isfinite(ks) & (ks > 0))][0]
             raise SolverError(f"reduced frequency k = {k!r} left the range k > 0")
         w = self.wing
-        rows = self._ms + harmonic_load_rows(
-            k, w.semichord, w.elastic_axis, w.sweep, w.density * density_factor
-        )
-        return self._build(rows)
+        rows = harmonic_load_rows(ks, w.semichord, w.elastic_axis, w.sweep,
+                                  w.density * density_factor)
+        return self._ms + np.moveaxis(rows, -1, 0)
+
+    def operator(self, k: float, density_factor: float = 1.0) -> Operator:
+        return self._build(self.load_rows([k], density_factor)[0])
 
     def logdet(self, k: float, density_factor: float = 1.0):
         det = Determinant(self.operator(k, density_factor))
@@ -179,14 +185,9 @@ class _FlutterProblem:
         return f
 
     def p_terms(self, ks) -> np.ndarray:
-        """``A1`` (len(ks), n, n) of the operators at the reduced frequencies ``ks`` (one
-        batched aerodynamic call; ``A0`` is the structure's, `operator.OperatorFactory`)."""
-        ks = np.asarray(ks, dtype=float)
-        if not np.all(np.isfinite(ks) & (ks > 0)):
-            raise SolverError(f"reduced frequency k = {ks!r} left the range k > 0")
-        w = self.wing
-        rows = harmonic_load_rows(ks, w.semichord, w.elastic_axis, w.sweep, w.density)
-        return self._build.p_term(self._ms + np.moveaxis(rows, -1, 0))
+        """``A1`` (len(ks), n, n) of the operators at the reduced frequencies ``ks`` (``A0``
+        is the structure's, `operator.OperatorFactory`)."""
+        return self._build.p_term(self.load_rows(ks))
 
     def logdet_points(self, ks, ps, *, precise: bool = True) -> np.ndarray:
         """log det D at the pairs (k_i, p_i) in one batched call: the scaled basis (full
