@@ -405,9 +405,8 @@ def process_executor(
     must be a module-level function of an importable module.  Tasks go out in batches of
     consecutive points (`evaluate_batch`), sized by `batch_size` from the time per point
     of the last batch (the first are single points); at most ``2 * workers`` batches are
-    in flight.  If
-    the consumer stops early (Ctrl-C, an error), the pending batches are cancelled and
-    the workers terminated.
+    in flight.  If the consumer stops early (Ctrl-C, an error), the pending batches are
+    cancelled and the workers terminated.
 
     Raises:
         TypeError: if ``evaluate`` cannot be pickled.
