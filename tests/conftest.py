@@ -20,7 +20,7 @@ def goland(goland_raw):
 
 #: the whole suite collects at least this many tests: a suite that silently runs fewer
 #: (a module that stopped importing, a skipped directory) fails instead of passing
-MIN_TESTS = 290
+MIN_TESTS = 360
 
 
 def pytest_collection_finish(session):
