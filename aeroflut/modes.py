@@ -13,8 +13,12 @@ Two shortcuts for parametric studies: results are cached by the in-vacuo operato
 over aerodynamic data only, sweep angle or density, reuses the modes bit for bit), and
 ``guess`` (the frequencies of a neighbouring wing) replaces the scan by a
 batched secant from each guess; it is accepted only if every root converges, the roots
-stay distinct and in order and none moved by more than `GUESS_MOVE`, else the full scan
-runs. A continued result is marked ``verified=False``: its count rests on continuity.
+stay distinct and in order, none moved by more than `GUESS_MOVE`, and the sign of
+``det D`` flips once from near zero to between the first two roots, between each next
+pair and to just above the last (an odd number of skipped roots shows), else the full
+scan runs. A continued
+result is marked ``verified=False``: its count rests on continuity, so sweeps continue
+only from a neighbour whose in-vacuo operator is within `CONTINUE_CHANGE`.
 """
 
 from __future__ import annotations
@@ -40,6 +44,9 @@ from .wing import Wing
 POINTS_PER_SPACING = 24
 #: largest relative change of a frequency continued from a guess [-]
 GUESS_MOVE = 0.1
+#: largest relative change of the in-vacuo operator (`operator_change`) from a wing to a
+#: neighbour that continues its frequencies (`study.sweep_point`); beyond it, the scan [-]
+CONTINUE_CHANGE = 0.05
 #: results kept by `natural_frequencies` (keyed by the in-vacuo operator)
 CACHE_SIZE = 16
 
@@ -154,6 +161,15 @@ def natural_frequencies(
     return res
 
 
+def operator_change(a: Operator, b: Operator) -> float:
+    """Relative change from operator a to b [-]: the larger Frobenius-norm change of A0
+    and of A1 (inf for different state layouts, FW and WR)."""
+    if a.A0.shape != b.A0.shape:
+        return np.inf
+    return max(np.linalg.norm(b.A0 - a.A0) / np.linalg.norm(a.A0),
+               np.linalg.norm(b.A1 - a.A1) / np.linalg.norm(a.A1))
+
+
 def _continued(det: Determinant, guess: np.ndarray, omega_h: float) -> ModesResult | None:
     """The roots continued from ``guess`` by a batched secant, or None if doubtful."""
     # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
@@ -164,6 +180,14 @@ def _continued(det: Determinant, guess: np.ndarray, omega_h: float) -> ModesResu
     ok = (np.all(conv) and np.all(w > 0) and np.all(np.diff(w) > 1e-6 * w[1:])
           and np.all(np.abs(w - guess) <= GUESS_MOVE * guess))
     if not ok:
+        return None
+    # parity: det D changes sign at every (simple) root, so from near omega = 0 to
+    # between the first two roots, between each next pair, and to just above the last,
+    # the sign must flip once; an odd number of roots skipped in an interval (secants
+    # that converged to higher roots) leaves it unflipped
+    probes = np.concatenate([[1e-3 * omega_h], (w[:-1] + w[1:]) / 2, [w[-1] * (1 + 1e-6)]])
+    sign = np.cos(f(probes).imag)  # +-1: f is real
+    if not np.all(sign[:-1] * sign[1:] < 0):
         return None
     return ModesResult(frequencies=tuple(float(x) for x in w), omega_h=omega_h,
                        n_det=det.n_det, omega_max=float(w[-1]), verified=False)

@@ -22,6 +22,8 @@ from .config import read_yaml, wing_from_dict
 from .divergence import DivergenceResult, divergence
 from .errors import ConfigError
 from .flutter import FlutterResult, flutter
+from .modes import CONTINUE_CHANGE, modal_operator, operator_change
+from .operator import Operator
 from .sweep import apply_point, param_name, parse_values, run_sweep
 from .wing import Wing
 
@@ -48,10 +50,12 @@ LABELS = {
 }
 
 
-#: in-vacuo frequencies of the last wing evaluated in this process, by kind of wing: the
-#: next point continues them instead of scanning (`modes.natural_frequencies`). Results do
-#: not depend on it: crossings are polished from their rounded roots (`flutter._polish`).
-_NEIGHBOUR: dict[tuple, tuple[float, ...]] = {}
+#: in-vacuo operator and frequencies of the last wing evaluated in this process, by kind
+#: of wing: the next point continues them instead of scanning
+#: (`modes.natural_frequencies`) if its operator is within `modes.CONTINUE_CHANGE`.
+#: Results do not depend on it: crossings are polished from their rounded roots
+#: (`flutter._polish`).
+_NEIGHBOUR: dict[tuple, tuple[Operator, tuple[float, ...]]] = {}
 
 
 def reset_continuation() -> None:
@@ -64,8 +68,11 @@ def sweep_point(wing: Wing) -> tuple[FlutterResult, DivergenceResult]:
     auto`` means the modal search here), continuing the last point of this process."""
     search = "modal" if wing.analysis.search == "auto" else wing.analysis.search
     kind = (wing.restrained, wing.analysis.n_modes, search)
-    fr = flutter(wing, search=search, guess=_NEIGHBOUR.get(kind))
-    _NEIGHBOUR[kind] = fr.basis
+    op = modal_operator(wing)
+    last = _NEIGHBOUR.get(kind)
+    near = last is not None and operator_change(last[0], op) <= CONTINUE_CHANGE
+    fr = flutter(wing, search=search, guess=last[1] if near else None)
+    _NEIGHBOUR[kind] = (op, fr.basis)
     return fr, divergence(wing)
 
 

@@ -94,3 +94,59 @@ def test_bounded_cache_is_fifo_and_safe_for_threads():
     for t in threads:
         t.join()
     assert len(cache._items) == 3
+
+
+def _fig04_wing(ar: float, r: float):
+    from aeroflut.config import wing_from_dict
+    from aeroflut.study import load_study
+    from aeroflut.sweep import apply_point
+
+    study = load_study(ROOT / "configs" / "figures" / "fig04.yaml")
+    return wing_from_dict(apply_point(study.base, {"AR": ar, "R": r}))
+
+
+@pytest.mark.parametrize(("source", "target"), [((4.0, 50.0), (13.0, 100.0)),
+                                                ((12.0, 0.0), (12.0, 50.0))])
+def test_a_guess_that_skips_roots_is_refused(source, target):
+    """Continued from a distant wing, the secants can converge to higher roots: the AR = 4
+    frequencies reach modes 4-12 of the AR = 13 wing, and from R = 0 the 9th guess lands
+    on the 10th root at R = 50. The parity of det D between the roots shows the skipped
+    ones, and the scan runs instead."""
+    from aeroflut.modes import clear_cache
+
+    clear_cache()
+    guess = aeroflut.natural_frequencies(_fig04_wing(*source), 9).frequencies
+    wing = _fig04_wing(*target)
+    clear_cache()
+    cold = aeroflut.natural_frequencies(wing, 9)
+    clear_cache()
+    res = aeroflut.natural_frequencies(wing, 9, guess=guess)
+    assert res.verified and res.frequencies == cold.frequencies
+
+
+def test_sweeps_continue_only_from_a_near_operator():
+    """`study.sweep_point` continues a neighbour only within CONTINUE_CHANGE of its
+    in-vacuo operator: after a distant wing a point is computed cold (the bytes of a cold
+    point), after a near one it is continued."""
+    from aeroflut.modes import CONTINUE_CHANGE, clear_cache, modal_operator, operator_change
+    from aeroflut.study import reset_continuation, sweep_point
+
+    far, wing = _fig04_wing(4.0, 50.0), _fig04_wing(13.0, 100.0)
+    near = _fig04_wing(13.0, 101.0)
+    assert operator_change(modal_operator(far), modal_operator(wing)) > CONTINUE_CHANGE
+    assert operator_change(modal_operator(near), modal_operator(wing)) < CONTINUE_CHANGE
+    assert operator_change(modal_operator(wing), modal_operator(wing)) == 0.0
+    fw = aeroflut.load_config(ROOT / "configs" / "goland.yaml")
+    wr = aeroflut.load_config(ROOT / "configs" / "goland.yaml",
+                              {"structure.warping": "restrained"})
+    assert operator_change(modal_operator(fw), modal_operator(wr)) == np.inf
+    clear_cache()
+    reset_continuation()
+    cold = sweep_point(wing)[0]
+    for before, continued in ((far, False), (near, True)):
+        clear_cache()
+        reset_continuation()
+        sweep_point(before)
+        fr = sweep_point(wing)[0]
+        assert fr.flutter == cold.flutter and fr.basis[:6] == pytest.approx(cold.basis[:6])
+        assert (fr.n_det < cold.n_det / 2) == continued
