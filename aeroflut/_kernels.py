@@ -93,62 +93,113 @@ def _logdet_block(P, nd):
     return logd
 
 
+def _expm_logdet(A, nd, B, theta, W):
+    """(log det Phi_ff, max |Phi|) of one operator A (n, n), Phi = expm(A); W: the
+    workspace (6, n, n) of A's type."""
+    n = A.shape[0]
+    A2, A4, A6, T, U, V = W[0], W[1], W[2], W[3], W[4], W[5]
+    norm = 0.0
+    for j in range(n):
+        s = 0.0
+        for i in range(n):
+            s += abs(A[i, j])
+        norm = max(norm, s)
+    sq = 0
+    if norm > theta:
+        sq = int(np.ceil(np.log2(norm / theta)))
+    X = A / 2.0**sq
+    _matmul(X, X, A2)
+    _matmul(A2, A2, A4)
+    _matmul(A4, A2, A6)
+    for i in range(n):
+        for j in range(n):
+            T[i, j] = B[13] * A6[i, j] + B[11] * A4[i, j] + B[9] * A2[i, j]
+    _matmul(A6, T, U)
+    for i in range(n):
+        for j in range(n):
+            U[i, j] += B[7] * A6[i, j] + B[5] * A4[i, j] + B[3] * A2[i, j]
+        U[i, i] += B[1]
+    _matmul(X, U, T)  # T = U of the approximant
+    for i in range(n):
+        for j in range(n):
+            U[i, j] = B[12] * A6[i, j] + B[10] * A4[i, j] + B[8] * A2[i, j]
+    _matmul(A6, U, V)
+    for i in range(n):
+        for j in range(n):
+            V[i, j] += B[6] * A6[i, j] + B[4] * A4[i, j] + B[2] * A2[i, j]
+        V[i, i] += B[0]
+    Mm = V - T
+    R = V + T
+    _solve_inplace(Mm, R)
+    for _ in range(sq):
+        _matmul(R, R, U)
+        R[:, :] = U
+    mx = 0.0
+    for i in range(n):
+        for j in range(n):
+            v = abs(R[i, j])
+            if not v <= mx:  # also takes nan/inf, so an overflow is never "small"
+                mx = v
+    L = _logdet_block(R, nd) if np.isfinite(mx) else complex(np.nan, 0.0)
+    return L, mx
+
+
 def _log_det_expm(A, nd, B, theta):
     m, n = A.shape[0], A.shape[1]
     out = np.empty(m, dtype=np.complex128)
     big = np.empty(m)
-    A2 = np.empty((n, n), dtype=A.dtype)
-    A4 = np.empty_like(A2)
-    A6 = np.empty_like(A2)
-    T = np.empty_like(A2)
-    U = np.empty_like(A2)
-    V = np.empty_like(A2)
+    W = np.empty((6, n, n), dtype=A.dtype)
     for q in range(m):
-        norm = 0.0
-        for j in range(n):
-            s = 0.0
-            for i in range(n):
-                s += abs(A[q, i, j])
-            norm = max(norm, s)
-        sq = 0
-        if norm > theta:
-            sq = int(np.ceil(np.log2(norm / theta)))
-        X = A[q] / 2.0**sq
-        _matmul(X, X, A2)
-        _matmul(A2, A2, A4)
-        _matmul(A4, A2, A6)
-        for i in range(n):
-            for j in range(n):
-                T[i, j] = B[13] * A6[i, j] + B[11] * A4[i, j] + B[9] * A2[i, j]
-        _matmul(A6, T, U)
-        for i in range(n):
-            for j in range(n):
-                U[i, j] += B[7] * A6[i, j] + B[5] * A4[i, j] + B[3] * A2[i, j]
-            U[i, i] += B[1]
-        _matmul(X, U, T)  # T = U of the approximant
-        for i in range(n):
-            for j in range(n):
-                U[i, j] = B[12] * A6[i, j] + B[10] * A4[i, j] + B[8] * A2[i, j]
-        _matmul(A6, U, V)
-        for i in range(n):
-            for j in range(n):
-                V[i, j] += B[6] * A6[i, j] + B[4] * A4[i, j] + B[2] * A2[i, j]
-            V[i, i] += B[0]
-        Mm = V - T
-        R = V + T
-        _solve_inplace(Mm, R)
-        for _ in range(sq):
-            _matmul(R, R, U)
-            R[:, :] = U
-        mx = 0.0
-        for i in range(n):
-            for j in range(n):
-                v = abs(R[i, j])
-                if not v <= mx:  # also takes nan/inf, so an overflow is never "small"
-                    mx = v
-        big[q] = mx
-        out[q] = _logdet_block(R, nd) if np.isfinite(mx) else complex(np.nan, 0.0)
+        out[q], big[q] = _expm_logdet(A[q], nd, B, theta, W)
     return out, big
+
+
+def _secant_expm(A0, A1, index, p0, p1, nd, B, theta, rtol, maxiter, growth_max):
+    """`roots.secant_log_batch` on ``log det Phi_ff(A0 + p A1[index[q]])`` for each root q,
+    from p0[q], p1[q], with the same iterates. Status per root: 1 converged, 0 not, 2 an
+    evaluation where Phi grew beyond growth_max (the caller redoes that root on the
+    scaled basis); and the number of evaluations."""
+    m, n = p0.shape[0], A0.shape[0]
+    out = np.empty(m, dtype=np.complex128)
+    status = np.zeros(m, dtype=np.int8)
+    W = np.empty((6, n, n), dtype=np.complex128)
+    X = np.empty((n, n), dtype=np.complex128)
+    n_eval = 0
+    for q in range(m):
+        a1 = A1[index[q]]
+        P0, P1 = p0[q], p1[q]
+        X[:, :] = A0 + P0 * a1
+        L0, b0 = _expm_logdet(X, nd, B, theta, W)
+        X[:, :] = A0 + P1 * a1
+        L1, b1 = _expm_logdet(X, nd, B, theta, W)
+        n_eval += 2
+        if not (b0 < growth_max and b1 < growth_max):
+            out[q], status[q] = P1, 2
+            continue
+        res, st = P1, 0
+        for _ in range(maxiter):
+            d = L0 - L1
+            r = np.exp(min(d.real, 700.0) + 1j * np.angle(np.exp(1j * d.imag)))
+            P2 = P1 - (P1 - P0) / (1 - r)
+            if not (np.isfinite(P2.real) and np.isfinite(P2.imag)):
+                res = P1
+                break
+            res = P2
+            if abs(P2 - P1) <= rtol * abs(P2):
+                st = 1
+                break
+            P0, L0, P1 = P1, L1, P2
+            X[:, :] = A0 + P1 * a1
+            L1, b1 = _expm_logdet(X, nd, B, theta, W)
+            n_eval += 1
+            if not b1 < growth_max:
+                st = 2
+                break
+            if L1.real == -np.inf:  # landed exactly on the root
+                st = 1
+                break
+        out[q], status[q] = res, st
+    return out, status, n_eval
 
 
 def _abs1(z):
@@ -320,7 +371,9 @@ if njit is not None:
     _eliminate = njit(cache=True)(_eliminate)
     _solve_inplace = njit(cache=True)(_solve_inplace)
     _logdet_block = njit(cache=True)(_logdet_block)
+    _expm_logdet = njit(cache=True)(_expm_logdet)
     _log_det_expm_jit = njit(cache=True)(_log_det_expm)
+    _secant_expm_jit = njit(cache=True)(_secant_expm)
     _abs1 = njit(cache=True, inline="always")(_abs1)
     _eig_one = njit(cache=True)(_eig_one)
     _eig_stack = njit(cache=True)(_eig_stack)
@@ -333,6 +386,18 @@ if njit is not None:
         flat = A.reshape(-1, A.shape[-2], A.shape[-1])
         L, big = _log_det_expm_jit(flat, n_disp, _B, _THETA13)
         return L.reshape(shape), big.reshape(shape)
+
+    def secant_expm(A0, A1, index, p0, p1, n_disp: int, rtol: float, maxiter: int,
+                    growth_max: float):
+        """Compiled `roots.secant_log_batch` on the direct determinant of ``A0 + p
+        A1[index]`` (complex): (roots, status, evaluations), see `_secant_expm`."""
+        A0 = np.ascontiguousarray(A0, dtype=np.complex128)
+        A1 = np.ascontiguousarray(A1, dtype=np.complex128)
+        index = np.ascontiguousarray(index, dtype=np.int64)
+        p0 = np.ascontiguousarray(p0, dtype=np.complex128)
+        p1 = np.ascontiguousarray(p1, dtype=np.complex128)
+        return _secant_expm_jit(A0, A1, index, p0, p1, n_disp, _B, _THETA13, rtol, maxiter,
+                                growth_max)
 
     def eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Eigenvalues (..., n) and unit eigenvectors (columns, (..., n, n)) of a stack of
@@ -350,4 +415,5 @@ if njit is not None:
         return w.reshape(A.shape[:-1]), V.reshape(A.shape)
 else:  # pragma: no cover
     log_det_expm = None
+    secant_expm = None
     eig = np.linalg.eig

@@ -30,7 +30,7 @@ from .errors import ConfigError, SolverError
 from .modal import modal_model
 from .modes import ModesResult, natural_frequencies
 from .operator import Operator, mass_rows, operator_factory
-from .roots import secant_log, secant_log_batch
+from .roots import secant_det, secant_log
 from .wing import SEARCHES, Wing
 
 
@@ -208,26 +208,20 @@ class _FlutterProblem:
         ``rtol`` bounds the last secant step; the superlinear convergence leaves the root
         ~1e-6 accurate (the V-g tables), and every crossing is refined exactly afterwards.
         """
-        det = Determinant(self.operator(k, density_factor), direct=True)
-
-        def f(p):
-            self.n_det += p.size
-            return det(p)
-
+        op = self.operator(k, density_factor)
         g = np.asarray(guesses, dtype=complex)
-        return secant_log_batch(f, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol)
+        p, conv, n = secant_det(op.A0, op.A1, g, g * (1 + 1e-6 + 1e-6j), op.n_disp, rtol=rtol)
+        self.n_det += n
+        return p, conv
 
     def solve_points(self, ks, guesses: np.ndarray, rtol: float = 1e-4):
         """`solve_batch` for one eigenvalue near each guess, each at its own k (one batched
         call per secant iteration over all of them)."""
-        A0, A1, nd = self._build.A0, self.p_terms(ks), self._build.n_disp
-
-        def f(p, i):
-            self.n_det += p.size
-            return log_det_direct(A0 + p[:, None, None] * A1[i], nd)
-
         g = np.asarray(guesses, dtype=complex)
-        return secant_log_batch(f, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol, indexed=True)
+        p, conv, n = secant_det(self._build.A0, self.p_terms(ks), g, g * (1 + 1e-6 + 1e-6j),
+                                self._build.n_disp, rtol=rtol, index=np.arange(g.size))
+        self.n_det += n
+        return p, conv
 
 
 def _omega_g(p: complex) -> tuple[float, float]:

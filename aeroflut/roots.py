@@ -11,6 +11,9 @@ from collections.abc import Callable
 import numpy as np
 from scipy.optimize import brentq
 
+from ._kernels import secant_expm
+from .determinant import GROWTH_MAX, log_det_direct
+
 
 def _ratio(l0: complex, l1: complex) -> complex:
     d = l0 - l1
@@ -95,6 +98,39 @@ def secant_log_batch(
             if idx.size == 0:
                 break
     return out, done
+
+
+def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n_disp: int,
+               *, rtol: float, index: np.ndarray | None = None, maxiter: int = 30):
+    """Roots p of ``det D(A0 + p A1[index]) = 0`` from the starting pairs (p0, p1): the
+    iterates of `secant_log_batch` on `determinant.log_det_direct`, in one compiled call
+    (`_kernels.secant_expm`: no Python per iteration). A root for which Phi grows beyond
+    GROWTH_MAX (a stiff A) is redone here on the scaled basis, as `log_det_direct` does.
+
+    A1 : (n, n), or a stack (m, n, n) picked by ``index`` (one per root; default 0).
+    Returns (roots, converged, determinant evaluations).
+    """
+    A1 = np.asarray(A1)
+    A1 = A1[None] if A1.ndim == 2 else A1
+    p0, p1 = np.asarray(p0, dtype=complex), np.asarray(p1, dtype=complex)
+    index = np.zeros(p0.size, dtype=int) if index is None else np.asarray(index)
+    count = [0]
+
+    def logf(p, i):
+        count[0] += p.size
+        return log_det_direct(A0 + p[:, None, None] * A1[index[i]], n_disp)
+
+    if secant_expm is None:  # pragma: no cover - numba is a dependency
+        p, conv = secant_log_batch(logf, p0, p1, rtol=rtol, maxiter=maxiter, indexed=True)
+        return p, conv, count[0]
+    p, status, n = secant_expm(A0, A1, index, p0, p1, n_disp, rtol, maxiter, GROWTH_MAX)
+    conv = status == 1
+    redo = np.flatnonzero(status == 2)
+    if redo.size:
+        stiff = lambda p, i: logf(p, redo[i])  # noqa: E731
+        p[redo], conv[redo] = secant_log_batch(stiff, p0[redo], p1[redo], rtol=rtol,
+                                               maxiter=maxiter, indexed=True)
+    return p, conv, n + count[0]
 
 
 def real_value(logf_values: np.ndarray, reference: float) -> np.ndarray:

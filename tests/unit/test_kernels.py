@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from aeroflut import _kernels, load_config
+from aeroflut import _kernels, flutter, load_config
 from aeroflut.modes import modal_operator
 from tests.helpers import CONFIGS
 
@@ -68,3 +68,45 @@ def test_eig_of_a_non_finite_matrix_raises_as_numpy():
     A[1, 2] = np.nan
     with pytest.raises(np.linalg.LinAlgError):
         _kernels.eig(A)
+
+
+@pytest.mark.parametrize("growth", ["direct", "stiff", "no kernel"])
+def test_compiled_secant_equals_the_python_one(monkeypatch, growth):
+    """`roots.secant_det` (one compiled call) gives the roots, flags and evaluation count
+    of `secant_log_batch` on `log_det_direct`; with the kernel's GROWTH_MAX lowered, every
+    root is handed to the Python path (as a stiff one is), with the same roots."""
+    import importlib
+
+    from aeroflut import roots
+    from aeroflut.determinant import log_det_direct
+
+    flutter_module = importlib.import_module("aeroflut.flutter")
+    wing = load_config(CONFIGS / "goland.yaml", ["structure.warping=restrained"])
+    prob = flutter_module._FlutterProblem(wing)
+    ks = np.array([0.1, 0.4, 2.0])
+    A1 = prob.p_terms(ks)
+    A0, nd = prob._build.A0, prob._build.n_disp
+    res = flutter(wing)
+    g = np.array([br.eigenvalue[np.argmin(np.abs(br.k - k))] * 1.01
+                  for br in res.branches[:3] for k in ks])
+    index = np.tile(np.arange(3), 3)
+    if growth == "stiff":
+        monkeypatch.setattr(roots, "GROWTH_MAX", 1e-3)  # every Phi "grows"
+    if growth == "no kernel":
+        monkeypatch.setattr(roots, "secant_expm", None)  # numba missing: all in Python
+    p, conv, n = roots.secant_det(A0, A1, g, g * (1 + 1e-6 + 1e-6j), nd, rtol=1e-10,
+                                  index=index)
+    count = [0]
+
+    def logf(q, i):
+        count[0] += q.size
+        return log_det_direct(A0 + q[:, None, None] * A1[index[i]], nd)
+
+    p_ref, conv_ref = roots.secant_log_batch(logf, g, g * (1 + 1e-6 + 1e-6j), rtol=1e-10,
+                                             indexed=True)
+    assert conv.all() and np.array_equal(conv, conv_ref)
+    assert np.abs(p / p_ref - 1).max() < 1e-12
+    if growth != "stiff":
+        assert n == count[0]
+    else:
+        assert n > count[0]  # the compiled evaluations before the hand-over count too
