@@ -154,24 +154,34 @@ def _log_det_expm(A, nd, B, theta):
     return out, big
 
 
-def _secant_expm(A0, A1, index, p0, p1, nd, B, theta, rtol, maxiter, growth_max):
+def _secant_expm(A0, A1, index, p0, p1, nd, B, theta, rtol, maxiter, growth_max, squared):
     """`roots.secant_log_batch` on ``log det Phi_ff(A0 + p A1[index[q]])`` for each root q,
-    from p0[q], p1[q], with the same iterates. Status per root: 1 converged, 0 not, 2 an
-    evaluation where Phi grew beyond growth_max (the caller redoes that root on the
-    scaled basis); and the number of evaluations."""
+    from p0[q], p1[q], with the same iterates. ``squared``: the operator is real and its
+    parameter is ``Re(x^2)`` of the iterate x (natural frequencies omega: real
+    arithmetic). Status per root: 1 converged, 0 not, 2 an evaluation where Phi grew
+    beyond growth_max (the caller redoes that root on the scaled basis); and the number
+    of evaluations."""
     m, n = p0.shape[0], A0.shape[0]
     out = np.empty(m, dtype=np.complex128)
     status = np.zeros(m, dtype=np.int8)
     W = np.empty((6, n, n), dtype=np.complex128)
+    Wr = np.empty((6, n, n))
     X = np.empty((n, n), dtype=np.complex128)
+    Xr = np.empty((n, n))
     n_eval = 0
+
+    def logdet(P, a1):
+        if squared:
+            Xr[:, :] = (A0 + (P * P).real * a1).real
+            return _expm_logdet(Xr, nd, B, theta, Wr)
+        X[:, :] = A0 + P * a1
+        return _expm_logdet(X, nd, B, theta, W)
+
     for q in range(m):
         a1 = A1[index[q]]
         P0, P1 = p0[q], p1[q]
-        X[:, :] = A0 + P0 * a1
-        L0, b0 = _expm_logdet(X, nd, B, theta, W)
-        X[:, :] = A0 + P1 * a1
-        L1, b1 = _expm_logdet(X, nd, B, theta, W)
+        L0, b0 = logdet(P0, a1)
+        L1, b1 = logdet(P1, a1)
         n_eval += 2
         if not (b0 < growth_max and b1 < growth_max):
             out[q], status[q] = P1, 2
@@ -189,8 +199,7 @@ def _secant_expm(A0, A1, index, p0, p1, nd, B, theta, rtol, maxiter, growth_max)
                 st = 1
                 break
             P0, L0, P1 = P1, L1, P2
-            X[:, :] = A0 + P1 * a1
-            L1, b1 = _expm_logdet(X, nd, B, theta, W)
+            L1, b1 = logdet(P1, a1)
             n_eval += 1
             if not b1 < growth_max:
                 st = 2
@@ -388,16 +397,17 @@ if njit is not None:
         return L.reshape(shape), big.reshape(shape)
 
     def secant_expm(A0, A1, index, p0, p1, n_disp: int, rtol: float, maxiter: int,
-                    growth_max: float):
+                    growth_max: float, squared: bool = False):
         """Compiled `roots.secant_log_batch` on the direct determinant of ``A0 + p
-        A1[index]`` (complex): (roots, status, evaluations), see `_secant_expm`."""
-        A0 = np.ascontiguousarray(A0, dtype=np.complex128)
-        A1 = np.ascontiguousarray(A1, dtype=np.complex128)
+        A1[index]``: (roots, status, evaluations), see `_secant_expm`."""
+        dtype = float if squared else np.complex128
+        A0 = np.ascontiguousarray(A0, dtype=dtype)
+        A1 = np.ascontiguousarray(A1, dtype=dtype)
         index = np.ascontiguousarray(index, dtype=np.int64)
         p0 = np.ascontiguousarray(p0, dtype=np.complex128)
         p1 = np.ascontiguousarray(p1, dtype=np.complex128)
         return _secant_expm_jit(A0, A1, index, p0, p1, n_disp, _B, _THETA13, rtol, maxiter,
-                                growth_max)
+                                growth_max, squared)
 
     def eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Eigenvalues (..., n) and unit eigenvectors (columns, (..., n, n)) of a stack of

@@ -36,7 +36,7 @@ from .roots import (
     bracketed_real_roots,
     count_zeros,
     real_value,
-    secant_log_batch,
+    secant_det,
 )
 from .wing import Wing
 
@@ -175,7 +175,10 @@ def _continued(det: Determinant, guess: np.ndarray, omega_h: float) -> ModesResu
     # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
     # iterates only gain rounding-level imaginary parts from the log's phase
     f = lambda w: det((w * w).real)  # noqa: E731
-    w, conv = secant_log_batch(f, guess, guess * (1 + 1e-7), rtol=1e-10)
+    op = det.op
+    w, conv, n = secant_det(op.A0, op.A1, guess, guess * (1 + 1e-7), op.n_disp, rtol=1e-10,
+                            squared=True)
+    det.n_det += n
     w = w.real
     ok = (np.all(conv) and np.all(w > 0) and np.all(np.diff(w) > 1e-6 * w[1:])
           and np.all(np.abs(w - guess) <= GUESS_MOVE * guess))

@@ -101,13 +101,15 @@ def secant_log_batch(
 
 
 def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n_disp: int,
-               *, rtol: float, index: np.ndarray | None = None, maxiter: int = 30):
+               *, rtol: float, index: np.ndarray | None = None, maxiter: int = 30,
+               squared: bool = False):
     """Roots p of ``det D(A0 + p A1[index]) = 0`` from the starting pairs (p0, p1): the
     iterates of `secant_log_batch` on `determinant.log_det_direct`, in one compiled call
     (`_kernels.secant_expm`: no Python per iteration). A root for which Phi grows beyond
     GROWTH_MAX (a stiff A) is redone here on the scaled basis, as `log_det_direct` does.
 
     A1 : (n, n), or a stack (m, n, n) picked by ``index`` (one per root; default 0).
+    squared : the unknown is omega with ``p = Re(omega^2)`` (real A0, A1: in vacuo)
     Returns (roots, converged, determinant evaluations).
     """
     A1 = np.asarray(A1)
@@ -118,12 +120,14 @@ def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n
 
     def logf(p, i):
         count[0] += p.size
+        p = (p * p).real if squared else p
         return log_det_direct(A0 + p[:, None, None] * A1[index[i]], n_disp)
 
     if secant_expm is None:  # pragma: no cover - numba is a dependency
         p, conv = secant_log_batch(logf, p0, p1, rtol=rtol, maxiter=maxiter, indexed=True)
         return p, conv, count[0]
-    p, status, n = secant_expm(A0, A1, index, p0, p1, n_disp, rtol, maxiter, GROWTH_MAX)
+    p, status, n = secant_expm(A0, A1, index, p0, p1, n_disp, rtol, maxiter, GROWTH_MAX,
+                               squared)
     conv = status == 1
     redo = np.flatnonzero(status == 2)
     if redo.size:

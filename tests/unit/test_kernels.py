@@ -110,3 +110,24 @@ def test_compiled_secant_equals_the_python_one(monkeypatch, growth):
         assert n == count[0]
     else:
         assert n > count[0]  # the compiled evaluations before the hand-over count too
+
+
+def test_compiled_secant_on_natural_frequencies_equals_the_python_one():
+    """``squared``: the unknown is omega, p = Re(omega^2), in real arithmetic (in vacuo)."""
+    from aeroflut import natural_frequencies, roots
+    from aeroflut.determinant import log_det_direct
+
+    wing = load_config(CONFIGS / "goland_wr_shear.yaml")
+    op = modal_operator(wing)
+    g = np.array(natural_frequencies(wing, 9).frequencies) * 1.003
+    w, conv, n = roots.secant_det(op.A0, op.A1, g, g * (1 + 1e-7), op.n_disp, rtol=1e-10,
+                                  squared=True)
+    count = [0]
+
+    def logf(x):
+        count[0] += x.size
+        return log_det_direct(op.matrix((x * x).real), op.n_disp)
+
+    w_ref, conv_ref = roots.secant_log_batch(logf, g, g * (1 + 1e-7), rtol=1e-10)
+    assert conv.all() and conv_ref.all() and n == count[0]
+    assert np.abs(w / w_ref - 1).max() < 1e-13
