@@ -390,7 +390,8 @@ if njit is not None:
     def log_det_expm(A: np.ndarray, n_disp: int) -> tuple[np.ndarray, np.ndarray]:
         """(log det Phi_ff, max |Phi|) for a stack of operators (..., n, n): real ones
         (in vacuo, static) in real arithmetic, others in complex."""
-        A = np.ascontiguousarray(A, dtype=np.complex128 if np.iscomplexobj(A) else float)
+        A = np.require(A, dtype=np.complex128 if np.iscomplexobj(A) else float,
+                       requirements="CW")  # the kernels are compiled for writable C arrays
         shape = A.shape[:-2]
         flat = A.reshape(-1, A.shape[-2], A.shape[-1])
         L, big = _log_det_expm_jit(flat, n_disp, _B, _THETA13)
@@ -401,8 +402,9 @@ if njit is not None:
         """Compiled `roots.secant_log_batch` on the direct determinant of ``A0 + p
         A1[index]``: (roots, status, evaluations), see `_secant_expm`."""
         dtype = float if squared else np.complex128
-        A0 = np.ascontiguousarray(A0, dtype=dtype)
-        A1 = np.ascontiguousarray(A1, dtype=dtype)
+        # writable C arrays: a read-only one (the cached operators) is another numba type
+        A0 = np.require(A0, dtype=dtype, requirements="CW")
+        A1 = np.require(A1, dtype=dtype, requirements="CW")
         index = np.ascontiguousarray(index, dtype=np.int64)
         p0 = np.ascontiguousarray(p0, dtype=np.complex128)
         p1 = np.ascontiguousarray(p1, dtype=np.complex128)
@@ -414,7 +416,7 @@ if njit is not None:
         small complex matrices, as `numpy.linalg.eig` (in another order) but ~2x faster
         for n ~ 10: LAPACK's per-call cost dominates there. A matrix whose residual is not
         at rounding level (EIG_RESIDUAL) is handed to LAPACK."""
-        A = np.ascontiguousarray(A, dtype=np.complex128)
+        A = np.require(A, dtype=np.complex128, requirements="CW")
         if not np.isfinite(A).all():
             return np.linalg.eig(A)  # raises LinAlgError, as numpy does
         flat = A.reshape(-1, A.shape[-2], A.shape[-1])
@@ -423,7 +425,22 @@ if njit is not None:
         if np.any(bad):
             w[bad], V[bad] = np.linalg.eig(flat[bad])
         return w.reshape(A.shape[:-1]), V.reshape(A.shape)
+
+    def warm_up() -> None:
+        """Compile (or load from numba's cache) every kernel in the signatures the solvers
+        use, so that the first analysis does not wait for it (`make install` calls this)."""
+        A = np.eye(4)[None] * 0.1
+        for dtype in (float, complex):
+            log_det_expm(A.astype(dtype), 2)
+        eig(A.astype(complex))
+        p = np.array([1.0 + 0j])
+        for squared in (False, True):
+            secant_expm(A[0], A, np.zeros(1, dtype=np.int64), p, 1.1 * p, 2, 1e-8, 3, 1e10,
+                        squared)
 else:  # pragma: no cover
     log_det_expm = None
     secant_expm = None
     eig = np.linalg.eig
+
+    def warm_up() -> None:
+        """Nothing to compile without numba."""

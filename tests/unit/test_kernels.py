@@ -131,3 +131,21 @@ def test_compiled_secant_on_natural_frequencies_equals_the_python_one():
     w_ref, conv_ref = roots.secant_log_batch(logf, g, g * (1 + 1e-7), rtol=1e-10)
     assert conv.all() and conv_ref.all() and n == count[0]
     assert np.abs(w / w_ref - 1).max() < 1e-13
+
+
+def test_warm_up_compiles_every_signature_the_solvers_use():
+    """After `warm_up` (run by `make install`), flutter (tracking and modal), continued
+    sweep points and divergence need no further compilation."""
+    from aeroflut.modes import clear_cache
+    from aeroflut.study import reset_continuation, sweep_point
+
+    _kernels.warm_up()
+    kernels = (_kernels._log_det_expm_jit, _kernels._eig_stack, _kernels._secant_expm_jit)
+    before = [len(k.signatures) for k in kernels]
+    wing = load_config(CONFIGS / "goland.yaml", ["structure.warping=restrained"])
+    flutter(wing)
+    clear_cache()
+    reset_continuation()
+    for r in (10.0, 10.1):
+        sweep_point(load_config(CONFIGS / "goland_wr_shear.yaml", [f"structure.shear.R={r}"]))
+    assert [len(k.signatures) for k in kernels] == before
