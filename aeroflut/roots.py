@@ -123,7 +123,7 @@ def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n
         p = (p * p).real if squared else p
         return log_det_direct(A0 + p[:, None, None] * A1[index[i]], n_disp)
 
-    if secant_expm is None:  # pragma: no cover - numba is a dependency
+    if secant_expm is None:  # numba missing (tested with the kernel switched off)
         p, conv = secant_log_batch(logf, p0, p1, rtol=rtol, maxiter=maxiter, indexed=True)
         return p, conv, count[0]
     p, status, n = secant_expm(A0, A1, index, p0, p1, n_disp, rtol, maxiter, GROWTH_MAX,
