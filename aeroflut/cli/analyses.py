@@ -88,8 +88,6 @@ def flutter(
     from ..io.problem import SEARCHES
     from ..limits import MAX_MODES
     from ..solvers.instability import convergence_note
-    from ..solvers.sensitivity import flutter_sensitivities
-    from ..studies.parameters import config_parameters
     from ..studies.provenance import check_table_file
 
     if method is not None and method not in FLUTTER_METHODS:
@@ -118,9 +116,13 @@ def flutter(
             if value:
                 require_local(problem.theory, f"aeroflut flutter {option}")
     method = method_for(method, problem, "pk", "aeroflut flutter")
-    params = config_parameters(problem, sensitivity or [])
+    params = _parameters(problem, sensitivity)
     res = FLUTTER_METHODS[method](problem, modes, search, plot is not None)
-    sens = flutter_sensitivities(res, params) if params else None
+    sens = None
+    if params:
+        from ..solvers.sensitivity import flutter_sensitivities
+
+        sens = flutter_sensitivities(res, params)
     warn_unverified(res)
     if json_out:
         emit_json(_with_sensitivities(res.to_dict(), sens))
@@ -156,6 +158,16 @@ def _write_flutter_files(res, vg: Path | None, plot: Path | None, modes_plot: Pa
                    "written)", err=True)
 
 
+def _parameters(problem, sensitivity: list[str] | None) -> list:
+    """The config parameters of ``--sensitivity`` (none without it: then the
+    sensitivities' modules are not even imported)."""
+    if not sensitivity:
+        return []
+    from ..studies.parameters import config_parameters
+
+    return config_parameters(problem, sensitivity)
+
+
 def _with_sensitivities(doc: dict, sens) -> dict:
     """The JSON document with ``sensitivities`` (and their n_det) when asked for."""
     if sens is None:
@@ -188,11 +200,6 @@ def divergence(
     """Divergence speed (static determinant, or modal)."""
     from ..aero.theory import require_local
     from ..limits import MAX_MODES
-    from ..solvers.divergence import divergence as run_divergence
-    from ..solvers.instability import convergence_note, divergence_of
-    from ..solvers.modal_divergence import modal_divergence
-    from ..solvers.sensitivity import divergence_sensitivities
-    from ..studies.parameters import config_parameters
 
     if method is not None and method not in DIVERGENCE_METHODS:
         raise ConfigError("--method", method, f"must be one of {', '.join(DIVERGENCE_METHODS)}")
@@ -207,14 +214,23 @@ def divergence(
     method = method_for(method, problem, "modal", "aeroflut divergence")
     if modes is not None and method == "exact":
         raise ConfigError("--modes", modes, "applies to --method modal only")
-    params = config_parameters(problem, sensitivity or [])
+    params = _parameters(problem, sensitivity)
+    # the solvers after the problem: `load` chooses the kernels
+    from ..solvers.divergence import divergence as run_divergence
+    from ..solvers.instability import convergence_note, divergence_of
+    from ..solvers.modal_divergence import modal_divergence
+
     if method == "exact":
         res = run_divergence(problem)
     elif problem.theory.local:
         res = modal_divergence(problem, **({} if modes is None else {"n_modes": modes}))
     else:  # the modal divergence is its divergence solver: convergence checked
         res = divergence_of(problem, n_modes=modes)
-    sens = divergence_sensitivities(res, params) if params else None
+    sens = None
+    if params:
+        from ..solvers.sensitivity import divergence_sensitivities
+
+        sens = divergence_sensitivities(res, params)
     warn_unverified(res)
     if json_out:
         emit_json(_with_sensitivities(res.to_dict(), sens))
@@ -237,7 +253,6 @@ def modes(
 ):
     """Natural frequencies in vacuo (and, with --shapes, the mode shapes)."""
     from ..limits import MAX_STATIONS
-    from ..solvers.modes import natural_frequencies
     from ..studies.provenance import check_table_file
 
     if points is not None and shapes is None:
@@ -246,7 +261,9 @@ def modes(
         raise ConfigError("--points", points, f"must be an integer in [2, {MAX_STATIONS}]")
     if shapes:
         check_table_file(shapes, "--shapes", overwrite=overwrite)
-    problem = load(config, set_)
+    problem = load(config, set_)  # before the solvers: it chooses the kernels
+    from ..solvers.modes import natural_frequencies
+
     res = natural_frequencies(problem)
     warn_unverified(res)
     mode_shapes = None
@@ -314,11 +331,11 @@ def point(
     debug: DebugOpt = False,
 ):
     """The flight condition at a speed and every branch's frequency and damping (p-k)."""
-    from ..solvers.pk import pk_point
-
     if not (math.isfinite(speed) and speed > 0):
         raise ConfigError("--speed", speed, "must be > 0 m/s")
-    problem = load(config, set_)
+    problem = load(config, set_)  # before the solvers: it chooses the kernels
+    from ..solvers.pk import pk_point
+
     res = pk_point(problem, speed, modes)
     warn_unverified(res)
     if json_out:
@@ -376,7 +393,6 @@ def static(
     debug: DebugOpt = False,
 ):
     """Static aeroelastic response to a rigid angle of attack (exact, subcritical)."""
-    from ..solvers.static import static_response
     from ..studies.provenance import check_table_file
 
     if not (math.isfinite(speed) and speed > 0):
@@ -388,7 +404,9 @@ def static(
     if plot:
         outputs.check_plot_file(plot, "--plot")
     outputs.check_distinct([("--out", out), ("--plot", plot)])
-    problem = load(config, set_)
+    problem = load(config, set_)  # before the solvers: it chooses the kernels
+    from ..solvers.static import static_response
+
     res = static_response(problem, speed, math.radians(alpha))
     if res.status == "ok":  # above divergence: the WARNING line of the output says it
         warn_unverified(res)

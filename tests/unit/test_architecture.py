@@ -9,9 +9,10 @@
   solver, study, report or command line;
 * solvers never import studies, the report or the command line; studies never import the
   report or the command line;
-* the report and the command line compute nothing: no numerics, no operator or
-  aerodynamics; the figures import only result types (and constants, and the labels of
-  `aeroflut.io.quantities`) and never pyplot or ``matplotlib.use``;
+* the report and the command line compute nothing: no numerics (but the choice of the
+  kernels a process runs, `numerics.backend`), no operator or aerodynamics; the figures
+  import only result types (and constants, and the labels of `aeroflut.io.quantities`)
+  and never pyplot or ``matplotlib.use``;
 * no module imports another module's private names;
 * no two modules import each other, directly or through a chain (every import counts:
   top-level, inside functions, under ``TYPE_CHECKING``);
@@ -122,6 +123,8 @@ def test_studies_never_import_the_report(path):
 def test_report_and_cli_compute_nothing(path):
     bad = {(m, n) for m, names in _imports(path) for n in names or [""]
            if _in(m, "aeroflut.numerics", "aeroflut.model.operator")
+           # which kernels a process runs may be chosen (the console entry point)
+           and (m, n) != ("aeroflut.numerics", "backend")
            or _in(m, "aeroflut.model.aero") and not n.isupper()}  # its constants may be read
     assert not bad, bad
     assert not any(m.startswith("scipy") for m, _ in _imports(path))
@@ -148,11 +151,13 @@ def test_no_module_imports_private_names_of_another(path):
     assert not bad, bad
 
 
-@pytest.mark.parametrize("path", [p for p in MODULES if not _in(_name(p), "aeroflut.model")],
-                         ids=_name)
+@pytest.mark.parametrize("path", [p for p in MODULES if not _in(_name(p), "aeroflut.model")
+                                  # to choose the kernels, not to solve (`numerics.backend`)
+                                  and _name(p) != "aeroflut.cli.app"], ids=_name)
 def test_no_solver_asks_what_kind_of_wing_it_has(path):
     """One operator entry point (`model.span.operator_factory`) decides uniform cantilever
-    or chain: ``Wing.uniform`` is read in the model only."""
+    or chain: ``Wing.uniform`` is read in the model only (and by the command line, which
+    chooses the kernels by it)."""
     tree = ast.parse(path.read_text())
     called = {id(n.func) for n in ast.walk(tree) if isinstance(n, ast.Call)}
     uses = [n for n in ast.walk(tree) if isinstance(n, ast.Attribute)

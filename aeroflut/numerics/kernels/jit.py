@@ -1,9 +1,10 @@
 """How every kernel is compiled: numba's ``njit`` with its disk cache, or not at all.
 
 numba is a dependency, but where it cannot be imported (a Python it does not support
-yet, a broken LLVM install) `njit` is None, `compiled` leaves each function as plain
-Python, and the package's entry points (`numerics.kernels`) fall back to their
-NumPy/SciPy twins.
+yet, a broken LLVM install), or ``AEROFLUT_KERNELS=numpy`` asks for the twins
+(`numerics.backend`: numba is then not even imported), `njit` is None, `compiled` leaves
+each function as plain Python, and the package's entry points (`numerics.kernels`) fall
+back to their NumPy/SciPy twins.
 
 Compiled code is cached on disk by numba (``cache=True``): in ``NUMBA_CACHE_DIR`` if set,
 else in ``__pycache__`` next to the kernel's module, else in the user's cache directory.
@@ -16,10 +17,15 @@ from __future__ import annotations
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-try:
-    from numba import njit
-except ImportError:  # pragma: no cover - numba is a dependency; keep the library usable
+from ..backend import NUMPY, requested
+
+if requested() == NUMPY:
     njit = None
+else:
+    try:
+        from numba import njit
+    except ImportError:  # pragma: no cover - numba is a dependency; keep the library usable
+        njit = None
 
 F = TypeVar("F", bound=Callable[..., Any])
 
