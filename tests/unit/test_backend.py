@@ -107,8 +107,10 @@ print(json.dumps({"V_F": fr.flutter.speed, "omega_F": fr.flutter.frequency,
 @pytest.mark.parametrize("config, overrides", [
     ("goland.yaml", ()),
     ("goland_wr_shear.yaml", ("geometry.sweep=30",)),  # the stiff warping pair split off
-    ("goland_stepped_store.yaml", ()),
-    ("goland_tapered.yaml", ()),
+    # chains: the twins' Python loop over the pieces takes seconds (the command line gives
+    # them numba's kernels), so these two run with the slow tests
+    pytest.param("goland_stepped_store.yaml", (), marks=pytest.mark.slow),
+    pytest.param("goland_tapered.yaml", (), marks=pytest.mark.slow),
 ])
 def test_the_twins_give_the_compiled_answers(config, overrides):
     answers = {}
