@@ -4,8 +4,12 @@
 (`studies`), registered on import; `errors` maps every failure to one stderr line and an
 exit code."""
 
+import copy
 import os
 import sys
+
+import typer
+from typer.main import get_command_name
 
 from ..errors import ConfigError
 from ..numerics import backend
@@ -31,7 +35,20 @@ def main() -> None:
     except ConfigError as exc:
         print(f"Error: {exc}", file=sys.stderr)
         sys.exit(EXIT_INPUT)
-    app()
+    _app_for(command)()
+
+
+def _app_for(command: str | None) -> typer.Typer:
+    """`app` with only ``command`` registered, when it is one of its commands (typer turns
+    the signature of every registered command into Click's at each start: ~40 ms for all
+    of them), else `app` itself (help, the version, a misspelt command)."""
+    infos = [info for info in app.registered_commands
+             if (info.name or get_command_name(info.callback.__name__)) == command]
+    if not infos:
+        return app
+    one = copy.copy(app)
+    one.registered_commands = infos
+    return one
 
 
 __all__ = ["app", "main"]

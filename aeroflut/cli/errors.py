@@ -17,7 +17,6 @@ import shlex
 import signal
 import sys
 from collections.abc import Callable, Iterator
-from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
 from contextvars import ContextVar
 from functools import wraps
@@ -245,14 +244,10 @@ def command(fn: Callable) -> Callable:
                 raise
             echo_error(str(exc))
             raise typer.Exit(EXIT_INPUT) from None
-        except (OutputError, BrokenProcessPool) as exc:
+        except OutputError as exc:
             if debug:
                 raise
-            if isinstance(exc, OutputError):  # its message says what is kept
-                echo_error(str(exc) + _how_to_resume(resumable, kept=""))
-            else:
-                echo_error(f"a worker process died ({exc or 'killed'})"
-                           + _how_to_resume(resumable))
+            echo_error(str(exc) + _how_to_resume(resumable, kept=""))  # it says what is kept
             raise typer.Exit(EXIT_FAILURE) from None
         except AeroflutError as exc:
             if debug:
@@ -264,5 +259,18 @@ def command(fn: Callable) -> Callable:
             typer.echo(f"Interrupted ({'SIGTERM' if term else 'Ctrl-C'})"
                        f"{_how_to_resume(resumable)}", err=True)
             raise typer.Exit(EXIT_SIGTERM if term else EXIT_SIGINT) from None
+        except Exception as exc:
+            if debug or not _pool_broken(exc):
+                raise
+            echo_error(f"a worker process died ({exc or 'killed'})" + _how_to_resume(resumable))
+            raise typer.Exit(EXIT_FAILURE) from None
 
     return wrapper
+
+
+def _pool_broken(exc: Exception) -> bool:
+    """A worker process of a pool died (``BrokenProcessPool``): its module is looked up,
+    not imported, since only a pool imports it (and multiprocessing with it), so that a
+    command without one starts faster."""
+    module = sys.modules.get("concurrent.futures.process")
+    return module is not None and isinstance(exc, module.BrokenProcessPool)

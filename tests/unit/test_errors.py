@@ -85,3 +85,28 @@ def test_the_raisers_raise_the_family():
 
 def test_a_point_failure_is_not_an_exception():
     assert not issubclass(sweep.PointFailure, BaseException)
+
+
+def test_a_dead_worker_process_is_one_line_that_says_how_to_resume(capsys):
+    from concurrent.futures.process import BrokenProcessPool
+
+    import typer
+
+    from aeroflut.cli.errors import EXIT_FAILURE, command
+
+    @command
+    def sweep(resume: bool = False):
+        raise BrokenProcessPool("killed by a signal")
+
+    @command
+    def other():
+        raise RuntimeError("not ours")
+
+    with pytest.raises(typer.Exit) as exit:
+        sweep()
+    assert exit.value.exit_code == EXIT_FAILURE
+    err = capsys.readouterr().err
+    assert err.startswith("Error: a worker process died (killed by a signal)")
+    assert "--resume" in err and len(err.splitlines()) == 1
+    with pytest.raises(RuntimeError, match="not ours"):  # anything else is not mapped
+        other()
