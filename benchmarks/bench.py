@@ -42,10 +42,11 @@ shared with the tests (tests/unit/test_bench.py).
 their baselines, and skips the start-up table.
 
 A second table times the command line from a fresh process (`STARTUP`): ``aeroflut
---version``, ``aeroflut check`` and a Goland ``aeroflut flutter``, each the median wall
-time [s] of 5 runs (``--short``: 2) and its CPU time [s] (the wall time of an idle
-machine; on a loaded one the wall time grows, the CPU time does not), against its
-target wall time (`STARTUP`).
+--version``, ``aeroflut check``, a Goland ``aeroflut flutter`` (a uniform wing: the
+NumPy/SciPy twins, `numerics.backend`) and one of the 10-segment wing with a store
+(numba's kernels from their cache), each the median wall time [s] of 5 runs
+(``--short``: 2) and its CPU time [s] (the wall time of an idle machine; on a loaded one
+the wall time grows, the CPU time does not), against its target wall time (`STARTUP`).
 """
 
 from __future__ import annotations
@@ -86,7 +87,9 @@ SWEEP_PASSES = 3
 STARTUP = (
     (("--version",), 0.3),
     (("check", "configs/goland.yaml"), 0.3),
-    (("flutter", "configs/goland.yaml"), 0.6),
+    (("flutter", "configs/goland.yaml"), 0.8),  # a uniform wing: the NumPy/SciPy twins
+    # a chain of pieces: numba's kernels, loaded from their cache (no target)
+    (("flutter", "configs/goland_stepped_store.yaml"), None),
 )
 STARTUP_COLUMNS = ("command", "wall [s]", "cpu [s]", "target [s]")
 
@@ -441,7 +444,8 @@ def format_table(rows: list[dict], columns: tuple[str, ...] = COLUMNS) -> str:
     fmt = {"points": "{:d}", "ms/point": "{:.1f}", "det/point": "{:.0f}", "ms/det": "{:.4f}",
            "point/det": "{:.0f}", "error [%]": "{:.2e}", "vs exact": "{:.3f}",
            "wall [s]": "{:.3f}", "cpu [s]": "{:.3f}", "target [s]": "{:.1f}"}
-    cells = [[fmt.get(c, "{}").format(r[c]) for c in columns] for r in rows]
+    cells = [["–" if r[c] is None else fmt.get(c, "{}").format(r[c]) for c in columns]
+             for r in rows]
     widths = [max(len(c), *(len(x[i]) for x in cells)) for i, c in enumerate(columns)]
     def line(xs):
         pairs = enumerate(zip(xs, widths, strict=True))

@@ -61,8 +61,9 @@ def test_short_run_prints_a_complete_table(capsys):
     assert len(lines) == len(bench.STARTUP) + 2
     for line, (args, target) in zip(lines[2:], bench.STARTUP, strict=True):
         assert line.startswith("aeroflut " + " ".join(args))
-        wall, cpu, goal = map(float, line.split()[-3:])
-        assert wall > 0 and cpu > 0 and goal == target
+        *_, wall, cpu, goal = line.split()
+        assert float(wall) > 0 and float(cpu) > 0
+        assert goal == ("–" if target is None else f"{target:.1f}")
     methods = [r["method"] for r in rows]
     assert "exact" in methods and any(m.startswith("p-k N=") for m in methods)
     # the lifting surface's rows: timed against the strip tracking, no exact answer
