@@ -28,19 +28,16 @@ h_y, theta_y]`` at the span stations ``y`` [m] with quadrature ``weights`` [m], 
 reference ``semichord`` and ``elastic_axis``, and, for a local theory, the virtual-work
 integrals ``projection`` of the shapes (per strip ``groups`` on a span-varying wing).
 
-The registry maps each ``aero.theory`` name to its class: a new theory is one file and
-one line of `THEORIES`.
+The registry maps each ``aero.theory`` name to its module and class, imported on demand: a
+new theory is one file and one line of `THEORIES`.
 """
 
 from __future__ import annotations
 
+import importlib
 from typing import TYPE_CHECKING, Any, ClassVar, Protocol
 
 from ..errors import ConfigError
-from .corrected_strip import CorrectedStripTheory
-from .dlm import DoubletLatticeTheory
-from .quasi_steady import QuasiSteadyTheory
-from .strip import StripTheory
 
 if TYPE_CHECKING:
     import numpy as np
@@ -48,19 +45,24 @@ if TYPE_CHECKING:
     from ..model.pieces import StripPieces
     from ..model.planform import Planform
 
-#: the aerodynamic theories by ``aero.theory`` name
-THEORIES: dict[str, type] = {
-    StripTheory.name: StripTheory,  # Theodorsen + Barmby, Yates' c_l_alpha and a_c
-    QuasiSteadyTheory.name: QuasiSteadyTheory,  # the same strips with C(k) = 1
-    DoubletLatticeTheory.name: DoubletLatticeTheory,  # panelaero's lifting surface
-    CorrectedStripTheory.name: CorrectedStripTheory,  # strips with the VLM's c_l_alpha, a_c
+#: the aerodynamic theories by ``aero.theory`` name (each class's own ``name``): its module
+#: and class, imported when first asked for (`theory_class`), so that a config loads only
+#: the theory it names (a lattice's modules are the heavier)
+THEORIES: dict[str, tuple[str, str]] = {
+    # Theodorsen + Barmby, Yates' c_l_alpha and a_c
+    "strip": ("aeroflut.aero.strip", "StripTheory"),
+    # the same strips with C(k) = 1
+    "quasi-steady": ("aeroflut.aero.quasi_steady", "QuasiSteadyTheory"),
+    # panelaero's lifting surface
+    "dlm": ("aeroflut.aero.dlm", "DoubletLatticeTheory"),
+    # strips with the c_l_alpha and a_c of the steady vortex lattice
+    "corrected-strip": ("aeroflut.aero.corrected_strip", "CorrectedStripTheory"),
 }
 #: the theories' names in words, for headings and titles
-THEORY_NAMES = {StripTheory.name: "strip", QuasiSteadyTheory.name: "quasi-steady",
-                DoubletLatticeTheory.name: "doublet-lattice",
-                CorrectedStripTheory.name: "corrected strip"}
+THEORY_NAMES = {"strip": "strip", "quasi-steady": "quasi-steady", "dlm": "doublet-lattice",
+                "corrected-strip": "corrected strip"}
 #: the theory of a config without ``aero.theory``
-DEFAULT_THEORY = StripTheory.name
+DEFAULT_THEORY = "strip"
 #: the commands that take a theory that is not local along the span (they need only the
 #: generalised aerodynamic forces)
 NONLOCAL_COMMANDS = ("the modal solvers on the exact modes do: aeroflut flutter and "
@@ -139,10 +141,17 @@ class AerodynamicTheory(Protocol):
 def theory_class(name: Any) -> type:
     """The class registered as ``aero.theory: name``; an unknown name is one ConfigError
     line listing the registered ones."""
-    cls = THEORIES.get(name) if isinstance(name, str) else None
-    if cls is None:
+    where = THEORIES.get(name) if isinstance(name, str) else None
+    if where is None:
         raise ConfigError("aero.theory", name, f"must be one of {', '.join(THEORIES)}")
-    return cls
+    module, cls = where
+    return getattr(importlib.import_module(module), cls)
+
+
+def taking(key: str) -> list[str]:
+    """The names of the theories that take the ``aero`` option ``key`` (every theory's
+    module imported: for the message that refuses it)."""
+    return [name for name in THEORIES if key in theory_class(name).options]
 
 
 def require_local(theory: AerodynamicTheory, solver: str) -> None:

@@ -117,15 +117,7 @@ from typing import Any
 import numpy as np
 import yaml
 
-from ..aero.corrected_strip import DEFAULT_PIECES, MAX_PIECES, CorrectedStripTheory
-from ..aero.dlm import (
-    DEFAULT_PANELS_CHORDWISE,
-    DEFAULT_PANELS_SPANWISE,
-    MATCHED,
-    MAX_PANELS,
-    DoubletLatticeTheory,
-)
-from ..aero.theory import DEFAULT_THEORY, THEORIES, AerodynamicTheory, theory_class
+from ..aero.theory import DEFAULT_THEORY, THEORIES, AerodynamicTheory, taking, theory_class
 from ..caches import WINGS
 from ..errors import NO_VALUE, ConfigError
 from ..limits import (
@@ -257,18 +249,22 @@ def _aero(d: dict) -> AerodynamicTheory:
     """The aerodynamic theory of the aero section (`aero.theory.THEORIES`) with its
     options: a key of another theory is refused, naming the theories that take it."""
     p = "aero"
-    checked_mapping(d, p, {"theory"} | {k for cls in THEORIES.values() for k in cls.options})
-    cls = theory_class(d.get("theory", DEFAULT_THEORY))
+    own = theory_class(d.get("theory", DEFAULT_THEORY)) if isinstance(d, dict) else None
+    foreign = own is None or any(k != "theory" and k not in own.options for k in d)
+    # every theory's options (each theory's module imported) only for a key not its own
+    options = ({k for name in THEORIES for k in theory_class(name).options} if foreign
+               else set(own.options))
+    checked_mapping(d, p, {"theory"} | options)
+    cls = own
     for key in d:
         if key != "theory" and key not in cls.options:
-            takers = ", ".join(n for n, c in THEORIES.items() if key in c.options)
             why = cls.refused.get(key)
-            raise ConfigError(f"{p}.{key}", d[key], f"an option of aero.theory {takers}, "
-                              f"not of {cls.name}" + (f": {why}" if why else ""))
-    if cls is DoubletLatticeTheory:
-        return _doublet_lattice(d)
-    if cls is CorrectedStripTheory:
-        return _corrected_strip(d)
+            raise ConfigError(f"{p}.{key}", d[key], f"an option of aero.theory "
+                              f"{', '.join(taking(key))}, not of {cls.name}"
+                              + (f": {why}" if why else ""))
+    build = {"dlm": _doublet_lattice, "corrected-strip": _corrected_strip}.get(cls.name)
+    if build is not None:
+        return build(d)
     return cls(
         lift_slope=checked_number(d, "lift_slope", p, lo=0, default=THIN_AIRFOIL_LIFT_SLOPE,
                                   unit="1/rad"),
@@ -280,6 +276,8 @@ def _aero(d: dict) -> AerodynamicTheory:
 def _lattice_options(d: dict) -> dict[str, Any]:
     """The options of a theory on `aero.lattice` boxes (dlm, corrected-strip): its Mach
     number (``matched``, the default, or a fixed M [-] in [0, 1)) and boxes."""
+    from ..aero.dlm import DEFAULT_PANELS_CHORDWISE, DEFAULT_PANELS_SPANWISE, MATCHED, MAX_PANELS
+
     p = "aero"
     mach = d.get("mach", MATCHED)
     matched = mach == MATCHED
@@ -294,14 +292,18 @@ def _lattice_options(d: dict) -> dict[str, Any]:
                                                DEFAULT_PANELS_SPANWISE)}
 
 
-def _doublet_lattice(d: dict) -> DoubletLatticeTheory:
+def _doublet_lattice(d: dict) -> AerodynamicTheory:
     """``aero.theory: dlm`` with its Mach number and boxes (`_lattice_options`)."""
+    from ..aero.dlm import DoubletLatticeTheory
+
     return DoubletLatticeTheory(**_lattice_options(d))
 
 
-def _corrected_strip(d: dict) -> CorrectedStripTheory:
+def _corrected_strip(d: dict) -> AerodynamicTheory:
     """``aero.theory: corrected-strip``: the Mach number and boxes of its steady lattice
     (`_lattice_options`) and its pieces of the span [-] in [1, 200] (default 24)."""
+    from ..aero.corrected_strip import DEFAULT_PIECES, MAX_PIECES, CorrectedStripTheory
+
     return CorrectedStripTheory(**_lattice_options(d), pieces=checked_integer(
         d, "pieces", "aero", 1, MAX_PIECES, DEFAULT_PIECES))
 

@@ -8,7 +8,7 @@ from dataclasses import replace
 from functools import partial
 from typing import Any
 
-from ..aero.theory import THEORIES, AerodynamicTheory
+from ..aero.theory import AerodynamicTheory, taking
 from ..errors import ConfigError
 from ..limits import (
     MAX_SEGMENTS,
@@ -204,7 +204,7 @@ def refuse_segment_aero(raw: dict, theory: AerodynamicTheory) -> None:
     lifting surface gives its own lift and centre of pressure."""
     if "lift_slope" in theory.options:
         return
-    strips = ", ".join(n for n, c in THEORIES.items() if "lift_slope" in c.options)
+    strips = ", ".join(taking("lift_slope"))
     for i, seg in enumerate(raw.get("segments") or []):
         if isinstance(seg, dict) and seg.get("aero") is not None:
             raise ConfigError(f"segments.{i}.aero", seg["aero"],

@@ -12,7 +12,6 @@ def condition(problem, flow: bool = True, *, title: bool = False) -> str:
     """The flight condition of a result's heading: sweep, altitude, rho and a (``flow``),
     g_s, c_l_alpha and a_c (when not thin-airfoil theory's), the theory (when not the
     default). ``title``: for a figure's title, in words and mathtext, without the flow."""
-    from ..aero.corrected_strip import CorrectedStripTheory
     from ..aero.theory import DEFAULT_THEORY, THEORY_NAMES
     from ..model.aero import QUARTER_CHORD, THIN_AIRFOIL_LIFT_SLOPE
     from ..model.atmosphere import A0
@@ -33,8 +32,8 @@ def condition(problem, flow: bool = True, *, title: bool = False) -> str:
         parts.append(f"{gs} = {', '.join(f'{x:g}' for x in g)} by mode")
     elif g:
         parts.append(f"{gs} = {g:g}")
-    if not theory.local or theory.name == CorrectedStripTheory.name:
-        # a lattice (a lifting surface, corrected strips): its boxes and its Mach number
+    if hasattr(theory, "mesh"):
+        # on lattice boxes (a lifting surface, corrected strips): its boxes and Mach number
         how = "matched" if theory.matched else "fixed"
         pieces = f", {theory.pieces} pieces" if theory.local else ""
         parts.append(f"{theory.mesh} boxes{pieces}, M = {theory.mach:.4g} ({how})")

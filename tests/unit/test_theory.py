@@ -48,18 +48,35 @@ class FakeLiftingSurface(StripTheory):
 
 @pytest.fixture
 def nonlocal_theory(monkeypatch):
-    monkeypatch.setitem(THEORIES, FakeLiftingSurface.name, FakeLiftingSurface)
+    monkeypatch.setitem(THEORIES, FakeLiftingSurface.name, (__name__, "FakeLiftingSurface"))
     return aeroflut.load_config(GOLAND, {"aero.theory": FakeLiftingSurface.name})
 
 
 def test_the_registry_names_both_theories_and_strip_is_the_default(goland):
-    assert THEORIES == {"strip": StripTheory, "quasi-steady": QuasiSteadyTheory,
-                        "dlm": DoubletLatticeTheory,
-                        "corrected-strip": CorrectedStripTheory}
+    classes = {name: theory_class(name) for name in THEORIES}
+    assert classes == {"strip": StripTheory, "quasi-steady": QuasiSteadyTheory,
+                       "dlm": DoubletLatticeTheory, "corrected-strip": CorrectedStripTheory}
+    assert all(cls.name == name for name, cls in classes.items())
     assert theories.DEFAULT_THEORY == "strip"
     assert isinstance(goland.theory, StripTheory)
     assert type(aeroflut.load_config(GOLAND, {"aero.theory": "quasi-steady"}).theory) \
         is QuasiSteadyTheory
+
+
+def test_a_config_imports_only_the_theory_it_names():
+    """The lattice theories' modules (panelaero's kernel, the vortex lattice) are imported
+    only by a config that names one of them (a fresh process)."""
+    import subprocess
+    import sys
+
+    lattice = ("aeroflut.aero.dlm", "aeroflut.aero.lattice", "aeroflut.aero.corrected_strip")
+    script = ("import sys, aeroflut; aeroflut.load_config(sys.argv[1], sys.argv[2:]); "
+              f"print(*[m in sys.modules for m in {lattice!r}])")
+    for overrides, loaded in (((), "False False False"),
+                              (("aero.theory=corrected-strip",), "True True True")):
+        run = subprocess.run([sys.executable, "-c", script, str(GOLAND), *overrides],
+                             capture_output=True, text=True, check=True)
+        assert run.stdout.split() == loaded.split(), overrides
 
 
 def test_an_unknown_theory_is_one_line_listing_the_registered_ones():
