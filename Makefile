@@ -57,8 +57,10 @@ figures:
 	$(BIN)/aeroflut optimize configs/studies/optimal_tailoring.yaml --out results/optimal_tailoring \
 		--quiet --overwrite
 
+# the cost tables, then the sweep's cost growth (fresh `aeroflut sweep` processes)
 bench:
 	$(BIN)/python -m benchmarks.bench
+	$(BIN)/python -m benchmarks.growth
 
 clean:
 	rm -rf $(VENV) $(LATEST) .pytest_cache build *.egg-info
