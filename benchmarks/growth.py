@@ -1,6 +1,6 @@
 """Cost growth of `aeroflut sweep`: its wall time against the number of points and the jobs.
 
-``python -m benchmarks.growth [--short] [--json] [--repeats N]`` times whole ``aeroflut
+``python -m benchmarks.growth [--short] [--json] [--markdown] [--repeats N]`` times whole ``aeroflut
 sweep`` commands, each in a fresh process as a user runs them (the console script, the CSV
 written to a temporary directory, ``--quiet``): the Goland wing (configs/goland.yaml) over
 x_alpha (``--param inertia.cg_offset --values 0.1:0.3:N``, the structural sweep of the
@@ -289,18 +289,23 @@ def exponents(runs: list[Run], walls: dict[Run, float], counts) -> dict:
     return out
 
 
-def format_table(rows: list[dict]) -> str:
-    """The rows as an aligned text table."""
-    fmt = {"points": "{:d}", "wall [s]": "{:.2f}", "ms/point": "{:.1f}", "ratio": "{:.2f}",
+#: the format of each numeric column
+FORMATS = {"points": "{:d}", "wall [s]": "{:.2f}", "ms/point": "{:.1f}", "ratio": "{:.2f}",
            "exponent": "{:.2f}", "start-up [%]": "{:.0f}"}
 
-    def cell(row, col):
-        value = row[col]
-        if isinstance(value, float) and math.isnan(value):
-            return "-"
-        return fmt.get(col, "{}").format(value)
 
-    cells = [[cell(r, c) for c in COLUMNS] for r in rows]
+def _cell(row: dict, col: str) -> str:
+    """A cell's text ("" for a missing value: nan, None, "")."""
+    value = row[col]
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return ""
+    return FORMATS.get(col, "{}").format(value)
+
+
+def format_table(rows: list[dict]) -> str:
+    """The rows as an aligned text table."""
+
+    cells = [[_cell(r, c) or "-" for c in COLUMNS] for r in rows]
     widths = [max(len(c), *(len(x[i]) for x in cells)) for i, c in enumerate(COLUMNS)]
     left = {1, 4}
 
@@ -309,6 +314,14 @@ def format_table(rows: list[dict]) -> str:
                          for i, (x, w) in enumerate(zip(xs, widths, strict=True)))
 
     return "\n".join([line(COLUMNS), line(["-" * w for w in widths]), *map(line, cells)])
+
+
+def format_markdown(rows: list[dict]) -> str:
+    """The rows as a Markdown table (docs/performance.md's)."""
+    head = "| " + " | ".join(COLUMNS) + " |"
+    rule = "|" + "---|" * len(COLUMNS)
+    body = ["| " + " | ".join(_cell(row, c) or "–" for c in COLUMNS) + " |" for row in rows]
+    return "\n".join([head, rule, *body])
 
 
 def summary(result: dict) -> str:
@@ -341,6 +354,8 @@ def main(argv: list[str] | None = None) -> dict:
                         help=f"one run of {SHORT_COUNTS} and {SHORT_BIG} points (the "
                         f"machinery only)")
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--markdown", action="store_true",
+                        help="print the table as Markdown (docs/performance.md's)")
     parser.add_argument("--repeats", type=int, default=None,
                         help=f"runs of each command (default {REPEATS}, --short: 1)")
     args = parser.parse_args(argv)
@@ -352,7 +367,8 @@ def main(argv: list[str] | None = None) -> dict:
     if args.json:
         print(json.dumps(_finite(result), indent=2))
     else:
-        print(format_table(result["rows"]))
+        rows = result["rows"]
+        print(format_markdown(rows) if args.markdown else format_table(rows))
         print(summary(result))
         print(f"(medians of {repeats} runs of each command; {result['seconds']:.0f} s in all)")
     sys.stdout.flush()

@@ -51,8 +51,10 @@ def test_table_from_given_times():
     for label in ("dask, 2 workers restarted", "dask, 2 workers warm"):
         assert by[8, label]["reference"] == "8, --jobs 2"
         assert by[8, label]["ratio"] == pytest.approx(1.0)
-    text = growth.format_table(rows).splitlines()
-    assert all(c in text[0] for c in growth.COLUMNS) and len(text) == len(rows) + 2
+    for text in (growth.format_table(rows), growth.format_markdown(rows)):
+        lines = text.splitlines()
+        assert all(c in lines[0] for c in growth.COLUMNS) and len(lines) == len(rows) + 2
+    assert growth.format_markdown(rows).splitlines()[2].startswith("| 1 | --jobs 1 | ")
     # the growth exponents: a power law's, and that of the time above the start-up
     e = growth.exponents(runs, walls, (2, 4))
     assert set(e) == {"--jobs 1", "--jobs 2"} and e["--jobs 1"]["points"] == "2-4"
