@@ -191,7 +191,7 @@ def measure(counts=COUNTS, big: int = BIG, repeats: int = REPEATS,
     """Time the runs of `plan`, every command once per round, ``repeats`` rounds.
 
     ``dask``: the Dask rows (None: where ``dask.distributed`` is importable).
-    ``progress``: called with a line after each round. Returns ``{"rows": the table
+    ``progress``: called with a line after each run and each round. Returns ``{"rows": the table
     (`table`), "first": the wall times of the first round, "runs": every run's wall
     times, "note": why the Dask rows are missing or None, "cores", "load": before and
     after}``.
