@@ -109,6 +109,37 @@ def test_sweeps_continue_only_from_a_near_operator():
         assert (fr.n_det < cold.n_det / 2) == continued
 
 
+def test_chains_of_other_steps_continue_along_the_span():
+    """The tapered wing's chain takes one more Magnus step as x_alpha grows (36 -> 39 node
+    matrices): its operators are compared along the span, which gives the change of two
+    chains of equal steps, so the sweep continues across the step, with the cold result;
+    other states, or stores elsewhere, are not compared (inf)."""
+    from aeroflut.solvers.modes import CONTINUE_CHANGE, modal_operator, operator_change
+    from aeroflut.studies.study import sweep_point
+
+    tapered = ROOT / "configs" / "goland_tapered.yaml"
+    a, b, c = (aeroflut.load_config(tapered, {"inertia.cg_offset": x})
+               for x in (0.121, 0.1316, 0.1421))
+    ops = [modal_operator(w.wing) for w in (a, b, c)]
+    assert ops[0].A0.shape == ops[1].A0.shape != ops[2].A0.shape
+    same, other = operator_change(ops[0], ops[1]), operator_change(ops[1], ops[2])
+    assert 0 < other < CONTINUE_CHANGE and other == pytest.approx(same, rel=0.01)
+    assert operator_change(ops[2], ops[2]) == 0.0
+    uniform = modal_operator(aeroflut.load_config(ROOT / "configs" / "goland.yaml").wing)
+    stepped = modal_operator(aeroflut.load_config(
+        ROOT / "configs" / "goland_stepped_store.yaml").wing)
+    assert operator_change(uniform, ops[0]) == np.inf
+    assert operator_change(stepped, ops[0]) == np.inf  # a store the taper does not have
+    aeroflut.clear_caches()
+    cold = sweep_point(c)[0]
+    aeroflut.clear_caches()
+    sweep_point(b)
+    fr = sweep_point(c)[0]
+    assert fr.n_det < cold.n_det / 2 and fr.verified
+    assert fr.flutter.speed == pytest.approx(cold.flutter.speed, rel=1e-12)
+    assert fr.flutter.frequency == pytest.approx(cold.flutter.frequency, rel=1e-12)
+
+
 def _sprung(key: str, k: float):
     return aeroflut.load_config(ROOT / "configs" / "goland.yaml", {key: k})
 
