@@ -21,8 +21,8 @@ over aerodynamic data only, sweep angle or density, reuses the modes bit for bit
 batched secant from each guess; it is accepted only if every root converges, the roots
 stay distinct and in order, none moved by more than `GUESS_MOVE`, and the sign of
 ``det D`` flips once from near zero to between the first two roots, between each next
-pair and to just above the last (an odd number of skipped roots shows), and the
-argument principle counts, from zero, exactly the roots continued (the scan's
+pair and to just above the last (`LAST_PROBE`; an odd number of skipped roots shows),
+and the argument principle counts, from zero, exactly the roots continued (the scan's
 certificate, at about the cost of the continuation itself), else the full scan runs.
 Sweeps continue only from a neighbour whose in-vacuo operator is within
 `CONTINUE_CHANGE`.
@@ -85,8 +85,13 @@ CONTINUE_CHANGE = 0.05
 #: the continuation's secant: second start (relative offset) and tolerance [-]
 SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
 #: continued roots closer than this (relative) are one root taken twice; the last
-#: parity probe lies this far above the last root [-]
+#: parity probe lies this far above the last root where a next root is within
+#: LAST_PROBE grid steps of it [-]
 DISTINCT = 1e-6
+#: the last parity probe of a continuation (the end of its count) lies this many grid
+#: steps (`_frequency_step`) above the last root: a contour through a point 1e-6 above a
+#: root resolves it by halving its steps there some 14 times, one determinant a time [-]
+LAST_PROBE = 0.5
 #: a bracket of `_isolate` narrower than this (relative) holds a multiple root; the
 #: minimum of |det D| is located to a tenth of it [-]
 MULTIPLE_ROOT = 1e-12
@@ -384,14 +389,24 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray) -> ModesResult |
     if not ok:
         return None
     # parity: det D changes sign at every (simple) root, so from near omega = 0 to
-    # between the first two roots, between each next pair, and to just above the last,
-    # the sign must flip once; an odd number of roots skipped in an interval (secants
-    # that converged to higher roots) leaves it unflipped
-    probes = np.concatenate([[omega_low], (w[:-1] + w[1:]) / 2, [w[-1] * (1 + DISTINCT)]])
+    # between the first two roots, between each next pair, and to the last probe above
+    # the last root, the sign must flip once; an odd number of roots skipped in an
+    # interval (secants that converged to higher roots) leaves it unflipped. The last
+    # probe lies LAST_PROBE grid steps above the last root (the count's contour then
+    # passes no closer to it than to the others), or, where a next root lies that close
+    # (the parity or the count shows it), DISTINCT above it
+    mids = np.concatenate([[omega_low], (w[:-1] + w[1:]) / 2])
+    tight = w[-1] * (1 + DISTINCT)
+    wide = max(w[-1] + LAST_PROBE * _frequency_step(wing, w[-1]), tight)
+    probes = np.append(mids, wide)
     L = det(probes**2)
     sign = np.cos(L.imag)  # +-1: det D is real
-    if not np.all(sign[:-1] * sign[1:] < 0):
+    if not np.all(sign[:-2] * sign[1:-1] < 0):
         return None
+    if sign[-2] * sign[-1] > 0:  # an even number of roots up to the wide probe
+        probes[-1], L[-1] = tight, det(np.array([tight**2]))[0]
+        if sign[-2] * np.cos(L[-1].imag) > 0:
+            return None
     # parity cannot see an even number of skipped roots: the argument principle's count
     # can, from zero: none below the first probe, and in each piece the roots continued
     def f(z):
@@ -399,7 +414,17 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray) -> ModesResult |
 
     if _zeros_below(f, omega_low, L[0]) != 0:
         return None
-    for a, b, n in _pieces(wing, f, probes, L):
+    pieces = _pieces(wing, f, probes, L)
+    a, b, n = pieces[-1]
+    if probes[-1] == wide and wide > tight and n is not None \
+            and n > np.count_nonzero((w > a) & (w < b)):
+        # more roots in the last piece than continued: a next one below the wide probe,
+        # or one skipped; the last piece counted again to the tight probe tells
+        i = int(np.searchsorted(probes, a, side="right")) - 1  # the probe at or below a
+        probes[-1], L[-1] = tight, det(np.array([tight**2]))[0]
+        pieces = [p for p in pieces if p[1] <= probes[i]] + _pieces(wing, f, probes[i:],
+                                                                    L[i:])
+    for a, b, n in pieces:
         if n != np.count_nonzero((w > a) & (w < b)):
             return None
     return ModesResult(frequencies=tuple(float(x) for x in w), omega_h=wing.omega_h,

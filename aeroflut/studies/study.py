@@ -57,6 +57,9 @@ WING_COLUMNS = (
     "divergence_mach", "divergence_eas", "critical_speed", "critical", "altitude",
     "structural_damping", "verified", "status", "message",
 )
+#: the last points whose frequencies and divergence roots predict the next point's
+#: (`extrapolated`) [-]
+HISTORY = 3
 #: the columns that close every row, after the sensitivities: whether the row's results
 #: are certified, the status and the message (with the reason when not certified)
 ROW_TAIL = ("verified", "status", "message")
@@ -83,12 +86,14 @@ def sweep_point(problem: Problem) -> tuple[FlutterResult, DivergenceResult]:
     """The critical flutter onset and the divergence of one sweep point (``analysis.search:
     auto`` means the modal search here), continuing the last points of this thread's chunk.
 
-    The in-vacuo operator, the frequencies and the divergence root of the last points of
-    each kind of wing are kept (`caches.NEIGHBOUR`, emptied at the start of each chunk of
-    the grid, `sweep.evaluation.CHUNK_POINTS`). The next point predicts its frequencies
-    and its lambda_div by extrapolating the last two linearly (`extrapolated`: a secant
-    in the point index, as the implicit function theorem's first-order step along a
-    uniform sweep) and corrects them: the frequencies by the batched secant, continued
+    The in-vacuo operator, the frequencies and the divergence root of the last HISTORY
+    points of each kind of wing are kept (`caches.NEIGHBOUR`, emptied at the start of
+    each chunk of the grid, `sweep.evaluation.CHUNK_POINTS`). The next point predicts its
+    frequencies and its lambda_div by extrapolating the last three quadratically (the
+    last two linearly at the second point of a chunk; `extrapolated`: a polynomial in
+    the point index, a step of the implicit function theorem's second order along a
+    uniform sweep, which leaves the secant about one iteration less per root) and
+    corrects them: the frequencies by the batched secant, continued
     instead of scanned (`modes.natural_frequencies`) if its operator is within
     `modes.CONTINUE_CHANGE`, the divergence root on the scan's bracket around the
     prediction (`divergence`'s ``guess``); each is certified as a scan's, and scanned
@@ -107,22 +112,28 @@ def sweep_point(problem: Problem) -> tuple[FlutterResult, DivergenceResult]:
     fr = flutter(problem, search=search, guess=extrapolated(last[1]) if near else None)
     roots = () if last is None else last[2]
     dr = divergence(problem, guess=extrapolated(roots))
-    bases = (*(last[1] if near else ())[-1:], fr.basis)
-    roots = (*roots[-1:], dr.lambda_div) if dr.lambda_div is not None else ()
+    bases = (*(last[1] if near else ())[-HISTORY + 1:], fr.basis)
+    roots = (*roots[-HISTORY + 1:], dr.lambda_div) if dr.lambda_div is not None else ()
     NEIGHBOUR.put(kind, (op, bases, roots))
     return fr, dr
 
 
 def extrapolated(history: Sequence) -> Any:
     """The next of a sequence of values (floats, or tuples of equal length) predicted
-    linearly from its last two, ``2 x_n - x_(n-1)`` (the last alone if there is one; None
-    for none): each a float or a numpy array."""
+    from its last three by the quadratic through them, ``3 x_n - 3 x_(n-1) + x_(n-2)``,
+    from its last two linearly, ``2 x_n - x_(n-1)``, where the one before is missing or
+    unlike (the last alone if there is one; None for none): each a float or a numpy
+    array."""
     if not history:
         return None
     x1 = np.asarray(history[-1], dtype=float)
     if len(history) < 2 or np.shape(history[-2]) != x1.shape:
         return x1 if x1.ndim else float(x1)
-    x = 2 * x1 - np.asarray(history[-2], dtype=float)
+    x0 = np.asarray(history[-2], dtype=float)
+    if len(history) < 3 or np.shape(history[-3]) != x1.shape:
+        x = 2 * x1 - x0
+    else:
+        x = 3 * x1 - 3 * x0 + np.asarray(history[-3], dtype=float)
     return x if x.ndim else float(x)
 
 

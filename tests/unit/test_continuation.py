@@ -73,6 +73,9 @@ def test_extrapolated():
     assert extrapolated([1.0, 1.5]) == 2.0
     assert np.array_equal(extrapolated([(1.0, 2.0), (2.0, 4.0)]), [3.0, 6.0])
     assert np.array_equal(extrapolated([(1.0,), (2.0, 4.0)]), [2.0, 4.0])  # unlike: last
+    # three: the quadratic through them; one before them unlike: the last two linearly
+    assert extrapolated([1.0, 4.0, 9.0]) == 16.0
+    assert np.array_equal(extrapolated([(1.0,), (1.0, 2.0), (2.0, 4.0)]), [3.0, 6.0])
 
 
 @pytest.mark.parametrize("offset", [0.0, 0.01, -0.03, 0.5, -0.6])

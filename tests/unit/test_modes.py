@@ -40,6 +40,27 @@ def test_continued_frequencies_equal_the_scan():
     assert aeroflut.natural_frequencies(wing, 10).verified
 
 
+@pytest.mark.parametrize("steps", [0.5, 30.0, 50.0])
+def test_the_last_probe_steps_back_where_a_next_root_is_near(monkeypatch, steps):
+    """The count of a continuation ends LAST_PROBE grid steps above its last root; with a
+    next root below that end (LAST_PROBE widened to 30 steps: the 10th Goland root, an
+    even number of roots there, which the parity shows; to 50: the 10th and 11th, an odd
+    one, which the count of the last piece shows), it ends 1e-6 above the last root
+    instead, and the continuation still stands: the scan's roots to 1e-10, certified,
+    at a fraction of its cost."""
+    from aeroflut.solvers import modes
+
+    monkeypatch.setattr(modes, "LAST_PROBE", steps)
+    config = ROOT / "configs" / "goland.yaml"
+    wing, guess, cold, warm = cold_and_continued(config, "inertia.cg_offset", 0.2, 0.201, 9)
+    assert warm.verified and np.allclose(warm.frequencies, cold.frequencies, rtol=1e-10,
+                                         atol=0)
+    assert warm.n_det < cold.n_det / 2
+    top = warm.frequencies[-1]
+    assert (warm.omega_max == pytest.approx(top * (1 + modes.DISTINCT), rel=1e-12)) \
+        == (steps > 1)
+
+
 @pytest.mark.parametrize("bad", ["far", "merged", "skipped pair"])
 def test_a_doubtful_guess_falls_back_to_the_scan(goland, bad):
 
