@@ -31,6 +31,10 @@ at once in one process):
                       (planform, boxes, Mach) (`aero.corrected_strip.strip_values`: one
                       steady vortex-lattice solve per planform and Mach). Safe: a lock.
     MODES             `ModesResult` by in-vacuo operator (`solvers.modes`). Safe: a lock.
+    DIVERGENCE        the first real root of the static determinant and its certificate
+                      by the determinant's function: static operator, lambda_div -> q_n
+                      map and scan points (`solvers.divergence`: a sweep over the
+                      inertia, the density or the damping solves it once). Safe: a lock.
     MODAL_MODELS      `ModalModel` by structure and frequencies (`solvers.modal`). Safe:
                       a lock.
     NEIGHBOUR         the in-vacuo operator, the frequencies and the divergence roots of
@@ -161,6 +165,8 @@ STRUCTURES_SIZE = 512
 WINGS_SIZE = 8
 #: results kept by `solvers.modes.natural_frequencies` (keyed by the in-vacuo operator)
 MODES_SIZE = 16
+#: roots kept by `solvers.divergence.divergence` (keyed by the static determinant)
+DIVERGENCE_SIZE = 16
 #: models kept by `solvers.modal.modal_model` (keyed by the structure and frequencies)
 MODAL_SIZE = 8
 #: the doublet lattice's factored influence matrices kept (by lattice, Mach, k: a table of
@@ -183,6 +189,7 @@ SECTION_FACTORY = BoundedCache(SECTION_FACTORY_SIZE)
 STRUCTURES = BoundedCache(STRUCTURES_SIZE)
 WINGS = BoundedCache(WINGS_SIZE)
 MODES = BoundedCache(MODES_SIZE)
+DIVERGENCE = BoundedCache(DIVERGENCE_SIZE)
 MODAL_MODELS = BoundedCache(MODAL_SIZE)
 NEIGHBOUR = ThreadStore()
 DLM_AICS = BoundedCache(DLM_AIC_SIZE)

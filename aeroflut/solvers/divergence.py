@@ -28,6 +28,12 @@ taken at once, with the growth fitted through four points (`_continued_root`). A
 of one proves that this bracket holds the first real root, so the scan would have found
 the same bracket: the root, refined from the same bracket and end values, has the same
 bits as the scan's. Any other count, or no sign change, falls back to the scan.
+
+The root and its certificate are kept by the determinant's function (`caches.DIVERGENCE`:
+the static operator's bytes, the map lambda -> q_n and the scan points): a point whose F
+is bit for bit one already solved (a sweep over the inertia, the density, the
+structural damping: none enters the static problem) is the same certificate of the same
+function, and costs no determinant; its speed, Mach number and EAS are its own.
 """
 
 from __future__ import annotations
@@ -37,7 +43,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..aero.theory import require_local
-from ..caches import memoized
+from ..caches import DIVERGENCE, memoized
 from ..io.problem import Problem
 from ..io.quantities import with_units
 from ..model.atmosphere import equivalent_airspeed
@@ -279,45 +285,62 @@ def _divergence_at(problem: Problem, lam_max: float, guess: float | None = None
                    ) -> DivergenceResult:
     """`divergence` with the static loads at the theory's fixed Mach number."""
     wing = problem.wing
+    op = static_operator(problem)
+    lam = _scan_points(lam_max, torsion_scale(wing))
+    # F(lambda) is fixed by the static operator, the map lambda -> q_n and the scan: a
+    # point whose F is bit for bit one already solved (a sweep over the inertia, the
+    # density or the structural damping) takes its root and its certificate
+    key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, op.stiff,
+           None if op.layout is None else op.layout.key(), lam.tobytes(), wing.sweep,
+           wing.stiffness.bending_stiffness, wing.chord, wing.semispan)
+    hit = DIVERGENCE.get(key)
+    if hit is not None:
+        return _divergence_result(problem, *hit, n_det=0, lam_max=lam_max)
     # the static operator is defective (zero eigenvalues), so the eigenvector basis would
     # hand every evaluation to the Schur path; the direct kernel is exact here to ~1e-15
     # in q_n (tests/validation) and falls back to the scaled basis where expm grows
-    det = Determinant(static_operator(problem), direct=True)
+    det = Determinant(op, direct=True)
 
     def F(lam):
         return det(_qn_from_lambda(wing, lam))
 
-    lam = _scan_points(lam_max, torsion_scale(wing))
     found = None if guess is None else _continued_root(F, lam, guess)
     if found is not None:
-        root, cert = found
-        return divergence_point(problem, float(_qn_from_lambda(wing, root)), root,
-                                n_det=det.n_det, lambda_div_max=lam_max, message="",
-                                verified=True, reason="")
-    i, L = _first_sign_change(F, lam)
-    if i is None:
-        G, LG = _without_growth(F, lam, L)
-        cert = first_real_root(G, 0.0, lam_max, samples=(lam, LG), aspect=CERTIFICATE_ASPECT)
+        root, verified, reason = found[0], True, ""
     else:
-        r = float(bracketed_real_roots(F, lam[i:i + 1], lam[i + 1:i + 2], L[i:i + 1],
-                                       L[i + 1:i + 2])[0])
-        G, LG = _without_growth(F, lam[:i + 2], L[:i + 2])
-        cert = first_real_root(G, 0.0, _contour_end(lam, i, r), known=r,
-                               samples=(lam[:i + 2], LG), aspect=CERTIFICATE_ASPECT)
-    root = cert.root
-    doubt = "" if cert.verified else f" (not verified: {cert.reason})"
+        i, L = _first_sign_change(F, lam)
+        if i is None:
+            G, LG = _without_growth(F, lam, L)
+            cert = first_real_root(G, 0.0, lam_max, samples=(lam, LG),
+                                   aspect=CERTIFICATE_ASPECT)
+        else:
+            r = float(bracketed_real_roots(F, lam[i:i + 1], lam[i + 1:i + 2], L[i:i + 1],
+                                           L[i + 1:i + 2])[0])
+            G, LG = _without_growth(F, lam[:i + 2], L[:i + 2])
+            cert = first_real_root(G, 0.0, _contour_end(lam, i, r), known=r,
+                                   samples=(lam[:i + 2], LG), aspect=CERTIFICATE_ASPECT)
+        root = None if cert.root is None else float(cert.root)
+        verified, reason = cert.verified, cert.reason
+    DIVERGENCE.put(key, (root, verified, reason))
+    return _divergence_result(problem, root, verified, reason, n_det=det.n_det,
+                              lam_max=lam_max)
+
+
+def _divergence_result(problem: Problem, root: float | None, verified: bool, reason: str,
+                       *, n_det: int, lam_max: float) -> DivergenceResult:
+    """The `DivergenceResult` of the first real root ``root`` of the static determinant
+    (None: none up to lam_max) and its certificate (verified, reason)."""
+    doubt = "" if verified else f" (not verified: {reason})"
     if root is None:
         v_max = speed_limit(problem, lam_max)
-        return DivergenceResult(None, None, None, None, None, det.n_det, lam_max,
+        return DivergenceResult(None, None, None, None, None, n_det, lam_max,
                                 message=f"no divergence for lambda_div <= {lam_max:g}, "
                                 f"i.e. below V = {v_max:.4g} m/s (analysis.lambda_div_max "
-                                f"extends the search){doubt}", verified=cert.verified,
-                                reason=cert.reason,
-                                problem=problem)
-    qn = float(_qn_from_lambda(wing, root))
-    return divergence_point(problem, qn, float(root), n_det=det.n_det, lambda_div_max=lam_max,
-                            message=doubt.strip(" ()"), verified=cert.verified,
-                            reason=cert.reason)
+                                f"extends the search){doubt}", verified=verified,
+                                reason=reason, problem=problem)
+    qn = float(_qn_from_lambda(problem.wing, root))
+    return divergence_point(problem, qn, root, n_det=n_det, lambda_div_max=lam_max,
+                            message=doubt.strip(" ()"), verified=verified, reason=reason)
 
 
 def _contour_end(lam: np.ndarray, i: int, r: float) -> float:

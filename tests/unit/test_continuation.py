@@ -84,7 +84,9 @@ def test_a_continued_divergence_root_has_the_bits_of_the_scan(offset):
     costs a fraction of the scan and gives the same result; from a poor one it falls
     back to the scan, with the same result again."""
     wing = aeroflut.load_config(GOLAND)
+    clear_caches()
     cold = divergence(wing)
+    clear_caches()  # not the root of the same determinant, from the cache
     warm = divergence(wing, guess=cold.lambda_div * (1 + offset))
     assert (warm.speed, warm.lambda_div, warm.verified, warm.message) \
         == (cold.speed, cold.lambda_div, cold.verified, cold.message)
@@ -94,10 +96,37 @@ def test_a_continued_divergence_root_has_the_bits_of_the_scan(offset):
 
 def test_no_divergence_is_scanned_whatever_the_guess():
     wing = aeroflut.load_config(GOLAND, {"geometry.sweep": 30.0})  # back-swept
+    clear_caches()
     cold = divergence(wing)
+    clear_caches()
     warm = divergence(wing, guess=1.0)
     assert cold.speed is None and warm.speed is None
     assert (warm.verified, warm.message) == (cold.verified, cold.message)
+
+
+@pytest.mark.parametrize("sweep", [0.0, 30.0])
+def test_a_point_of_the_same_static_determinant_takes_its_root(sweep):
+    """Points whose static determinant is bit for bit one solved (their x_alpha, density,
+    damping differ) take its root and certificate from the cache at no determinant: every
+    field equals the point's own solution from empty caches (its speed, Mach number and
+    EAS at its own density; no divergence, with its message, back-swept); a stiffness
+    that differs solves its own."""
+    over = {"geometry.sweep": sweep}
+    base = aeroflut.load_config(GOLAND, over)
+    others = [aeroflut.load_config(GOLAND, {**over, **o}) for o in (
+        {"inertia.cg_offset": 0.25}, {"flow.density": 0.9}, {"structure.damping": 0.02})]
+    clear_caches()
+    first = divergence(base)
+    assert first.n_det > 0
+    for wing in others:
+        hit = divergence(wing)
+        clear_caches()
+        cold = divergence(wing)
+        divergence(base)  # the cache again holds the base's root
+        assert hit.n_det == 0 and cold.n_det > 0
+        assert hit.to_dict() == {**cold.to_dict(), "n_det": 0}
+    stiffer = divergence(aeroflut.load_config(GOLAND, {**over, "structure.beam.GJ": 1.1e6}))
+    assert stiffer.n_det > 0
 
 
 def test_continued_points_equal_cold_ones():
