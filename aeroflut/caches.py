@@ -31,8 +31,8 @@ at once in one process):
                       (planform, boxes, Mach) (`aero.corrected_strip.strip_values`: one
                       steady vortex-lattice solve per planform and Mach). Safe: a lock.
     MODES             `ModesResult` by in-vacuo operator (`solvers.modes`). Safe: a lock.
-    DIVERGENCE        the first real root of the static determinant and its certificate
-                      by the determinant's function: static operator, lambda_div -> q_n
+    DIVERGENCE        the first real root of the static determinant, certified, by
+                      the determinant's function: static operator, lambda_div -> q_n
                       map and scan points (`solvers.divergence`: a sweep over the
                       inertia, the density or the damping solves it once). Safe: a lock.
     MODAL_MODELS      `ModalModel` by structure and frequencies (`solvers.modal`). Safe:

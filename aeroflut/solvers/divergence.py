@@ -31,9 +31,9 @@ bits as the scan's. Any other count, or no sign change, falls back to the scan.
 
 The root and its certificate are kept by the determinant's function (`caches.DIVERGENCE`:
 the static operator's bytes, the map lambda -> q_n and the scan points): a point whose F
-is bit for bit one already solved (a sweep over the inertia, the density, the
-structural damping: none enters the static problem) is the same certificate of the same
-function, and costs no determinant; its speed, Mach number and EAS are its own.
+is bit for bit one already solved and certified (a sweep over the inertia, the density,
+the structural damping: none enters the static problem) takes the same certificate of the
+same function, and costs no determinant; its speed, Mach number and EAS are its own.
 """
 
 from __future__ import annotations
@@ -321,7 +321,8 @@ def _divergence_at(problem: Problem, lam_max: float, guess: float | None = None
                                    samples=(lam[:i + 2], LG), aspect=CERTIFICATE_ASPECT)
         root = None if cert.root is None else float(cert.root)
         verified, reason = cert.verified, cert.reason
-    DIVERGENCE.put(key, (root, verified, reason))
+    if verified:  # one not certified is solved again, as `modes` does
+        DIVERGENCE.put(key, (root, verified, reason))
     return _divergence_result(problem, root, verified, reason, n_det=det.n_det,
                               lam_max=lam_max)
 

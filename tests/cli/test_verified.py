@@ -63,7 +63,10 @@ def uncertified_divergence(monkeypatch):
     def uncertified(*a, **kw):
         return FirstRealRoot(real(*a, **kw).root, False, "contour unresolved (test)")
 
+    aeroflut.clear_caches()  # no root certified before the patch is taken from the cache
     monkeypatch.setattr(divergence_module, "first_real_root", uncertified)
+    yield
+    aeroflut.clear_caches()
 
 
 def test_uncertified_modes_warn_in_text_and_json(uncertified_modes):

@@ -102,9 +102,11 @@ def test_not_cleared_when_a_point_is_not_certified(tmp_path, goland_raw, monkeyp
     """The same grid as the cleared one, but its divergence roots not certified by their
     contour: the verdict may not say CLEARED (a missed root could lie below the line)."""
     import aeroflut.solvers.divergence as divergence_module
+    from aeroflut.caches import clear_caches
     from aeroflut.numerics.roots import FirstRealRoot
 
     real = divergence_module.first_real_root
+    clear_caches()  # no root certified before the patch is taken from the cache
     monkeypatch.setattr(divergence_module, "first_real_root", lambda *a, **kw: FirstRealRoot(
         real(*a, **kw).root, False, "contour unresolved (test)"))
     res = flutter_boundary(goland_raw, ALTITUDES[:3], tmp_path / "c.csv",
