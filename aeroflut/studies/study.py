@@ -96,7 +96,9 @@ def sweep_point(problem: Problem) -> tuple[FlutterResult, DivergenceResult]:
     corrects them: the frequencies by the batched secant, continued
     instead of scanned (`modes.natural_frequencies`) if its operator is within
     `modes.CONTINUE_CHANGE`, the divergence root on the scan's bracket around the
-    prediction (`divergence`'s ``guess``); each is certified as a scan's, and scanned
+    prediction (`divergence`'s ``guess``; a static determinant already solved and
+    certified, e.g. along a sweep of the inertia, takes its root from
+    `caches.DIVERGENCE`); each is certified as a scan's, and scanned
     where the certificate does not agree. Results do not depend on it: crossings are
     polished from their rounded roots (`solvers.flutter.crossings.polish`), a continued
     divergence root is refined from the scan's own bracket.
