@@ -105,12 +105,13 @@ def source(command: str, config: Path, overrides: list[str] | None, **options) -
 def load(config: Path, overrides: list[str] | None):
     """The problem of a config file with the ``--set`` overrides; where the console entry
     point left the kernels' choice to the wing (``AEROFLUT_KERNELS=auto``), the NumPy/SciPy
-    twins for a uniform wing, numba's kernels for a chain (`numerics.backend`)."""
+    twins for a uniform wing under a strip theory, numba's kernels for a chain or a
+    lifting surface (`numerics.backend`)."""
     from ..io.config import load_config
     from ..numerics import backend
 
     problem = load_config(config, overrides or [])
-    backend.resolve_auto(problem.wing.uniform)
+    backend.resolve_auto(problem.wing.uniform and problem.theory.local)
     return problem
 
 

@@ -33,10 +33,14 @@ def test_the_variable_is_read_and_a_bad_value_is_one_line(monkeypatch):
 
 
 def test_auto_is_resolved_by_the_wing_and_nothing_else_is(monkeypatch):
-    for one_operator, kernels in ((True, backend.NUMPY), (False, backend.COMPILED)):
+    for name in backend.TWIN_BLAS:
+        monkeypatch.delenv(name, raising=False)
+    for one_operator, kernels in ((False, backend.COMPILED), (True, backend.NUMPY)):
         monkeypatch.setenv(backend.KERNELS, backend.AUTO)
         backend.resolve_auto(one_operator)
         assert os.environ[backend.KERNELS] == kernels
+        assert all((os.environ.get(name) == value) == one_operator
+                   for name, value in backend.TWIN_BLAS.items())
     monkeypatch.setenv(backend.KERNELS, backend.COMPILED)
     backend.resolve_auto(True)
     assert os.environ[backend.KERNELS] == backend.COMPILED
