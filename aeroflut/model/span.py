@@ -41,7 +41,7 @@ places its chord about it, and its strips load it with their own chord and axis
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -95,11 +95,23 @@ class Node:
     section : the local section (a uniform `Wing`), or the `Store` of a POINT piece
     weight : the length it stands for in eta (a piece or a Magnus step), 1/l for a store
     factory : the section's `operator.OperatorFactory` on the wing's state scale
+    rows : its inertia rows (2, 4) (`operator.mass_rows`, `operator.inertia_rows` of a
+        store), formed once (the step doubling's probe, then `SpanFactory.mass_rows`)
     """
 
     section: Wing | Store
     weight: float
     factory: OperatorFactory | None = None
+    rows: np.ndarray | None = field(default=None, compare=False, repr=False)
+
+    def mass_rows(self) -> np.ndarray:
+        """The node's inertia rows (2, 4) (``rows`` where formed already)."""
+        if self.rows is not None:
+            return self.rows
+        s = self.section
+        if isinstance(s, Store):
+            return inertia_rows(s.mass, s.static_moment, s.axis_inertia)
+        return mass_rows(s)
 
 
 class SpanFactory:
@@ -158,6 +170,13 @@ class SpanFactory:
                              tip=np.arange(nd, n))
         self._sections = [i for i, node in enumerate(nodes) if not isinstance(node.section,
                                                                               Store)]
+        # the nodes' inertia rows and the sections' strip data, formed once: every sweep
+        # point asks for them several times (in vacuo, flutter at every k, the modal model)
+        self._mass_rows = np.array([node.mass_rows() for node in nodes])
+        self._mass_rows.setflags(write=False)
+        strips = np.array([strip_data(nodes[i].section) for i in self._sections]).T
+        self._strips = strips.reshape(4, len(self._sections))
+        self._strips.setflags(write=False)
 
     def __call__(self, rows: np.ndarray, rotary: bool = False) -> Operator:
         """The operator for load rows (M, 2, 4) of the nodes (`mass_rows`, ...); rotary:
@@ -186,10 +205,9 @@ class SpanFactory:
 
     def mass_rows(self) -> np.ndarray:
         """Inertia rows (M, 2, 4) of every node: the sections' (`operator.mass_rows`) and
-        the stores' (`operator.inertia_rows` about the elastic axis)."""
-        return np.array([
-            inertia_rows(s.mass, s.static_moment, s.axis_inertia) if isinstance(s, Store)
-            else mass_rows(s) for s in (node.section for node in self.nodes)])
+        the stores' (`operator.inertia_rows` about the elastic axis); read-only, formed
+        once (`Node.mass_rows`)."""
+        return self._mass_rows
 
     def static_rows(self, theory) -> np.ndarray:
         """Static strip-load rows (M, 2, 4) per unit q_n of a local aerodynamic theory
@@ -205,8 +223,8 @@ class SpanFactory:
         own ``k b_local / b``, in one batched call; zero at the stores); density
         [kg/m^3]."""
         ks = np.asarray(ks, dtype=float)
-        sec = [self.nodes[i].section for i in self._sections]
-        b, a, cla, ac = np.array([strip_data(s) for s in sec]).T
+        sec = self._sections
+        b, a, cla, ac = self._strips  # `strip_data` of every section, formed once
         ratio = b / self.wing.semichord
         k_local = (ks[:, None] * ratio[None, :]).ravel()
         shape = (len(ks), len(sec))
@@ -288,7 +306,8 @@ def _magnus_nodes(seg, t0: float, t1: float, length: float, N: int,
     steps = []
     for k in range(N):
         sections = [seg.section(t0 + (k + c) * h) for c in MAGNUS_NODES]
-        steps.append([Node(s, length / N, section_factory(s, S)) for s in sections])
+        steps.append([Node(s, length / N, section_factory(s, S), mass_rows(s))
+                      for s in sections])
     return steps
 
 
@@ -298,7 +317,7 @@ def _transfer(steps: list[list[Node]], S: np.ndarray, p: float) -> np.ndarray:
     for step in steps:
         for node in step:
             f = node.factory
-            A.append(node.weight * (f.A0 + p * f.p_term(mass_rows(node.section))))
+            A.append(node.weight * (f.A0 + p * f.p_term(node.mass_rows())))
     layout = Layout(kinds=np.full(len(steps), MAGNUS), ends=np.linspace(0, 1, len(steps) + 1),
                     root=np.eye(len(S)), tip=np.arange(len(S)))
     return transfer(np.array(A), layout)

@@ -59,6 +59,7 @@ from .kernels import (
     chain_transfer,
     log_det_chain,
     log_det_poly,
+    poly_args,
 )
 
 __all__ = ["CONSTANT", "MAGNUS", "MAGNUS_NODES", "MAGNUS_WEIGHTS", "POINT", "Layout",
@@ -270,6 +271,9 @@ class Polynomial:
         C, self.degree = chain_polynomial(A0, np.asarray(A1)[None], layout.kinds)
         self.coefficients = C[0]
         self._complex = None
+        # the kernel's arrays, required once (an evaluation is a few tens of us: the
+        # checks of every call would be a third of it)
+        self._args = poly_args(self.degree, layout.root, layout.tip)
 
     def _of(self, p: np.ndarray) -> np.ndarray:
         """The coefficients in p's arithmetic (complex ones formed once)."""
@@ -284,7 +288,8 @@ class Polynomial:
         the polynomial exponents where nothing grows beyond GROWTH_MAX, else from the
         scaled basis of the assembled node matrices (`log_det`)."""
         p = np.asarray(p)
-        L, big = log_det_poly(self._of(p), self.degree, p, self.layout.root, self.layout.tip)
+        L, big = log_det_poly(self._of(p), self.degree, p, self.layout.root, self.layout.tip,
+                              args=self._args)
         direct = big < GROWTH_MAX  # False for nan
         if not direct.all():
             L = np.array(L, dtype=complex)

@@ -211,3 +211,67 @@ def test_kernels_compile_without_a_writable_cache():
     assert _run(code, NUMBA_CACHE_LOCATOR_CLASSES="UserProvidedCacheLocator").strip() \
         == "NullCache"
     assert type(direct._log_det_expm._cache).__name__ != "NullCache"
+
+
+def _expm_oracle(A):
+    """expm(A) to 40 digits (mpmath)."""
+    from mpmath import mp
+
+    with mp.workdps(40):
+        return np.array(mp.expm(mp.matrix(A.tolist())).tolist(), dtype=complex)
+
+
+def _badly_scaled(rng, n, norm, complex_):
+    """A random (n, n) matrix of 1-norm ``norm`` whose rows and columns are scaled up to
+    10^3 apart (as the short pieces of a chain: 1-norm ~10 to 100 times the spectral
+    radius)."""
+    A = rng.standard_normal((n, n))
+    if complex_:
+        A = A + 1j * rng.standard_normal((n, n))
+    D = rng.permutation(np.logspace(-1.5, 1.5, n))
+    A = D[:, None] * A / D[None, :]
+    return A * (norm / np.abs(A).sum(axis=0).max())
+
+
+@pytest.mark.parametrize("complex_", [False, True])
+def test_balanced_expm_against_a_40_digit_oracle(complex_):
+    """`dense.expm_balanced` (the chains' factors) on badly scaled matrices of every
+    degree's range and beyond (squarings): accurate to the unit roundoff of the largest
+    entry, as `dense.expm` is at best."""
+    rng = np.random.default_rng(5 + complex_)
+    for norm in (0.005, 0.1, 0.5, 1.5, 4.0, 30.0, 300.0):
+        for _ in range(3):
+            A = _badly_scaled(rng, 6, norm, complex_)
+            W = np.empty((6, 6, 6), dtype=A.dtype)
+            ref = _expm_oracle(A)
+            R = dense.expm_balanced(A, dense.PADE13, dense.THETA13, W)
+            assert np.abs(R - ref).max() < 2e-14 * np.abs(ref).max(), norm
+
+
+def test_balance_is_exact():
+    """`dense.balance` scales by powers of two only: D^-1 A D without rounding."""
+    rng = np.random.default_rng(3)
+    for complex_ in (False, True):
+        A = _badly_scaled(rng, 6, 50.0, complex_)
+        B, d = A.copy(), np.empty(6)
+        dense.balance(B, d)
+        assert np.array_equal(np.log2(d), np.round(np.log2(d)))
+        assert np.array_equal(B, A / d[:, None] * d[None, :])
+        assert np.abs(B).sum(axis=0).max() < 0.2 * np.abs(A).sum(axis=0).max()
+
+
+def test_matmul_has_the_bits_of_the_dot_product_loop():
+    """`dense.matmul` (row by row, vectorised) sums every entry in the order of the dot
+    product ``((a_i0 b_0j + a_i1 b_1j) + ...)``: the bits of the scalar loop."""
+    rng = np.random.default_rng(11)
+    for A in (rng.standard_normal((2, 7, 7)), rng.standard_normal((2, 7, 7)) * (1 + 1j)):
+        out = np.empty_like(A[0])
+        dense.matmul(A[0], A[1], out)
+        ref = np.empty_like(out)
+        for i in range(7):
+            for j in range(7):
+                s = A[0, i, 0] * A[1, 0, j]
+                for k in range(1, 7):
+                    s += A[0, i, k] * A[1, k, j]
+                ref[i, j] = s
+        assert np.array_equal(out, ref)

@@ -232,3 +232,22 @@ def test_secant_on_polynomial_exponents_equals_the_node_matrices(monkeypatch):
                                index=np.arange(3), squared=True, layout=layout)
     assert np.array_equal(conv, conv_ref)
     assert np.all(np.abs(got[conv] - ref[conv]) <= 1e-10 * np.abs(ref[conv]))
+
+
+@pytest.mark.parametrize("config", ["goland_tapered.yaml", "goland_stepped_store.yaml"])
+def test_span_factory_rows_formed_once_equal_the_nodes_own(config):
+    """The inertia rows and strip data a `SpanFactory` forms once (every sweep point asks
+    for them several times) have the bits of the nodes' own, and stay read-only."""
+    from aeroflut.model.operator import inertia_rows, mass_rows
+    from aeroflut.model.span import SpanFactory, Store, strip_data
+    from tests.helpers import CONFIGS
+
+    factory = SpanFactory(aeroflut.load_config(CONFIGS / config).wing)
+    fresh = np.array([inertia_rows(s.mass, s.static_moment, s.axis_inertia)
+                      if isinstance(s, Store) else mass_rows(s)
+                      for s in (node.section for node in factory.nodes)])
+    assert np.array_equal(factory.mass_rows(), fresh)
+    assert not factory.mass_rows().flags.writeable
+    sections = [n.section for n in factory.nodes if not isinstance(n.section, Store)]
+    assert np.array_equal(factory._strips, np.array([strip_data(s) for s in sections]).T,
+                          equal_nan=True)

@@ -4,6 +4,7 @@ The hot loops of the solvers, one module per kernel family:
 
     jit      how every kernel is compiled (numba's disk cache, or plain Python)
     dense    products, Gaussian elimination, log det of a block, Higham's Pade-13 expm
+             and its balanced form (`expm_balanced`: the factors of a chain)
     pair     Chang's split of a stiff pair and the pair's modes (`numerics.stiff`)
     direct   `log_det_expm`: the direct determinant of a stack of uniform operators
     chain    `log_det_chain`, `chain_transfer`: chains of pieces (`numerics.piecewise`);
@@ -38,7 +39,7 @@ from .pair import stack_rates, stack_split
 
 __all__ = ["CONSTANT", "MAGNUS", "NO_PAIR", "POINT", "WARM_UP_PAIR", "chain_polynomial",
            "chain_transfer", "eig", "log_det_chain", "log_det_expm", "log_det_poly",
-           "secant_expm", "stack_rates", "stack_split", "warm_up"]
+           "poly_args", "secant_expm", "stack_rates", "stack_split", "warm_up"]
 
 #: a pair (0, 2) of a 4x4 operator and the split's constants, of the types
 #: `stiff.kernel_args` gives (numba compiles per type: only the types must match)
@@ -50,6 +51,7 @@ if njit is not None:
     chain_transfer = chain.chain_transfer
     chain_polynomial = chain.chain_polynomial
     log_det_poly = chain.log_det_poly
+    poly_args = chain.poly_args
     secant_expm = secant.secant_expm
     eig = eigen.eig
 else:  # pragma: no cover - numba is a dependency; the callers take the NumPy/SciPy twins
@@ -58,6 +60,7 @@ else:  # pragma: no cover - numba is a dependency; the callers take the NumPy/Sc
     chain_transfer = None
     chain_polynomial = None
     log_det_poly = None
+    poly_args = None
     secant_expm = None
     eig = np.linalg.eig
 

@@ -6,14 +6,16 @@ POINT transfer take one (its exponent), a MAGNUS step three (the operator at its
 nodes, `_magnus6`). `log_det_chain` gives ``log det`` of the tip rows of the product of
 the pieces' ``expm`` applied to the root basis, with the growth of every factor and
 partial product (`piecewise.log_det_direct` falls back to the scaled basis where it is
-large); `chain_transfer` gives the product itself.
+large); `chain_transfer` gives the product itself. The determinants take each factor
+balanced (`dense.expm_balanced`: a short piece's 1-norm is far above its spectral
+radius), the transfers `dense.expm` (the step doubling of `model.span` probes them).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from .dense import PADE13, THETA13, eliminate, expm, matmul, max_abs
+from .dense import PADE13, THETA13, eliminate, expm, expm_balanced, matmul, max_abs
 from .jit import compiled
 
 #: piece kinds of a chain (`aeroflut.numerics.piecewise`): a CONSTANT piece and a POINT
@@ -124,29 +126,35 @@ def magnus_polynomial(B1, C1, B2, C2, B3, C3, out, W):
 def _horner(C, d, p, out):
     """out = sum_{k <= d} p^k C[k] (Horner's scheme from the highest power: for d = 1
     the operations of ``C[0] + p C[1]``, so a CONSTANT piece's exponent has the bits of
-    the assembled node matrix)."""
+    the assembled node matrix). One power at a time over all entries: each entry takes
+    the operations of its own scalar Horner loop, in the same order (the same bits), and
+    the loop over the entries has no dependency between iterations."""
     n = out.shape[0]
     for i in range(n):
         for j in range(n):
-            s = C[d, i, j] + 0.0 * p  # of p's type: a real C takes a complex p
-            for k in range(d - 1, -1, -1):
-                s = s * p + C[k, i, j]
-            out[i, j] = s
+            out[i, j] = C[d, i, j] + 0.0 * p  # of p's type: a real C takes a complex p
+    for k in range(d - 1, -1, -1):
+        for i in range(n):
+            for j in range(n):
+                out[i, j] = out[i, j] * p + C[k, i, j]
 
 
 @compiled()
-def _apply_factor(Om, X, Y, B, theta, W, big):
+def _apply_factor(Om, X, Y, B, theta, W, big, balanced):
     """``X <- expm(Om) X`` in place (Y: workspace of X's shape); returns the growth so far
-    (the largest entry of ``big``, the factor and the product)."""
+    (the largest entry of ``big``, the factor and the product). ``balanced``: the factor
+    by `dense.expm_balanced` (the determinants), else by `dense.expm` (the transfers)."""
     n, r = X.shape[0], X.shape[1]
-    R = expm(Om, B, theta, W)
+    R = expm_balanced(Om, B, theta, W) if balanced else expm(Om, B, theta, W)
     big = max_abs(R, big)
-    for i in range(n):
+    for i in range(n):  # Y = R X in the order of `dense.matmul` (the same bits)
+        ri0 = R[i, 0]
         for c in range(r):
-            s = R[i, 0] * X[0, c]
-            for k in range(1, n):
-                s += R[i, k] * X[k, c]
-            Y[i, c] = s
+            Y[i, c] = ri0 * X[0, c]
+        for k in range(1, n):
+            rik = R[i, k]
+            for c in range(r):
+                Y[i, c] += rik * X[k, c]
     X[:, :] = Y
     return max_abs(X, big)
 
@@ -166,7 +174,7 @@ def poly_logdet(C, degree, p, root, tip, B, theta, W):
     big = 0.0
     for j in range(C.shape[0]):
         _horner(C[j], degree[j], p, W[6])
-        big = _apply_factor(W[6], X, Y, B, theta, W[:6], big)
+        big = _apply_factor(W[6], X, Y, B, theta, W[:6], big, True)
     return _tip_logdet(X, tip, big)
 
 
@@ -226,11 +234,12 @@ def _chain_polynomial(A0, A1, kinds, out, degree):
 
 
 @compiled()
-def _chain_apply(N, kinds, X, B, theta, W):
+def _chain_apply(N, kinds, X, B, theta, W, balanced):
     """``X <- expm(Omega_m) ... expm(Omega_1) X`` in place for the node matrices N (M, n, n)
     of one chain: ``Omega_j`` is the node matrix of a CONSTANT or POINT piece, `_magnus6`
     of the three of a MAGNUS step. Returns the growth: the largest entry of any factor or
-    partial product. W: workspace (12, n, n) of N's type."""
+    partial product. W: workspace (12, n, n) of N's type; ``balanced``: as
+    `_apply_factor`."""
     Om = W[6]
     Y = np.empty(X.shape, dtype=N.dtype)
     node = 0
@@ -242,7 +251,7 @@ def _chain_apply(N, kinds, X, B, theta, W):
         else:
             Om[:, :] = N[node]
             node += 1
-        big = _apply_factor(Om, X, Y, B, theta, W[:6], big)
+        big = _apply_factor(Om, X, Y, B, theta, W[:6], big, balanced)
     return big
 
 
@@ -256,7 +265,7 @@ def chain_logdet(N, kinds, root, tip, B, theta, W):
     for i in range(n):
         for c in range(r):
             X[i, c] = root[i, c]
-    big = _chain_apply(N, kinds, X, B, theta, W)
+    big = _chain_apply(N, kinds, X, B, theta, W, True)
     return _tip_logdet(X, tip, big)
 
 
@@ -282,7 +291,7 @@ def _chain_transfer(A, kinds, B, theta):
         for i in range(n):
             for j in range(n):
                 out[q, i, j] = 1.0 if i == j else 0.0
-        _chain_apply(A[q], kinds, out[q], B, theta, W)
+        _chain_apply(A[q], kinds, out[q], B, theta, W, False)
     return out
 
 
@@ -335,16 +344,23 @@ def chain_polynomial(A0: np.ndarray, A1: np.ndarray,
     return out, degree
 
 
+def poly_args(degree: np.ndarray, root: np.ndarray, tip: np.ndarray) -> tuple:
+    """(degree, root, tip) as `_log_det_poly` is compiled for (`chain_args`): required
+    once by a caller that evaluates one chain many times (`piecewise.Polynomial`)."""
+    _, root, tip = chain_args(degree, root, tip)
+    return np.require(degree, dtype=np.int64, requirements="CW"), root, tip
+
+
 def log_det_poly(C: np.ndarray, degree: np.ndarray, p: np.ndarray, root: np.ndarray,
-                 tip: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+                 tip: np.ndarray, args: tuple | None = None) -> tuple[np.ndarray, np.ndarray]:
     """(log det D, growth) of one chain of polynomial exponents C (m, DEGREE + 1, n, n)
     (`chain_polynomial`) at every p of an array (`poly_logdet`): real p and C in real
-    arithmetic, others in complex."""
+    arithmetic, others in complex. ``args``: `poly_args` of (degree, root, tip), formed
+    already."""
     p = np.asarray(p)
     dtype = np.complex128 if np.iscomplexobj(p) or np.iscomplexobj(C) else float
     C = np.require(C, dtype=dtype, requirements="CW")
     flat = np.require(p.reshape(-1), dtype=dtype, requirements="CW")
-    _, root, tip = chain_args(degree, root, tip)
-    degree = np.require(degree, dtype=np.int64, requirements="CW")
+    degree, root, tip = poly_args(degree, root, tip) if args is None else args
     L, big = _log_det_poly(C, degree, flat, root, tip, PADE13, THETA13)
     return L.reshape(p.shape), big.reshape(p.shape)
