@@ -53,7 +53,8 @@ def _jacobian(prob: FlutterProblem, x: np.ndarray, *, precise: bool = True,
     L0, Lw, Lk = prob.logdet_points([k, k, k + dk],
                                     [c * w * w, c * (w + dw) ** 2, c * w * w],
                                     precise=precise)
-    return np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
+    with np.errstate(invalid="ignore", divide="ignore"):  # k = 0: `_newton_step` refuses it
+        return np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
 
 
 def _newton_step(J: np.ndarray) -> np.ndarray | None:
