@@ -115,17 +115,25 @@ def logdet_block(P, nd):
 
 
 @compiled()
-def expm(A, B, theta, W):
-    """expm(A) of one matrix A (n, n) (a new array): Higham's scaling and squaring with the
-    degree-13 Pade approximant; W: the workspace (6, n, n) of A's type."""
+def norm1(A):
+    """The 1-norm of A (n, n), its largest column sum of moduli (summed down each column)."""
     n = A.shape[0]
-    A2, A4, A6, T, U, V = W[0], W[1], W[2], W[3], W[4], W[5]
     norm = 0.0
     for j in range(n):
         s = 0.0
         for i in range(n):
             s += abs(A[i, j])
         norm = max(norm, s)
+    return norm
+
+
+@compiled()
+def expm(A, B, theta, W):
+    """expm(A) of one matrix A (n, n) (a new array): Higham's scaling and squaring with the
+    degree-13 Pade approximant; W: the workspace (6, n, n) of A's type."""
+    n = A.shape[0]
+    A2, A4, A6, T, U, V = W[0], W[1], W[2], W[3], W[4], W[5]
+    norm = norm1(A)
     sq = 0
     X = A  # unscaled: A / 2^0 has A's bits
     if norm > theta:
@@ -266,12 +274,7 @@ def expm_balanced(A, B, theta, W):
     X = A.copy()
     d = np.empty(n)
     balance(X, d)
-    norm = 0.0
-    for j in range(n):
-        s = 0.0
-        for i in range(n):
-            s += abs(X[i, j])
-        norm = max(norm, s)
+    norm = norm1(X)
     if norm <= THETA_LOW[3]:
         m, index = 9, 3
         for q in range(3):
