@@ -35,6 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..caches import OPERATOR_FACTORY, SECTION_FACTORY
+from ..numerics.piecewise import MAGNUS, MAGNUS_NODES, POINT
 from ..numerics.stiff import is_stiff
 from .wing import Wing
 
@@ -272,3 +273,71 @@ def section_factory(wing: Wing, scale: np.ndarray) -> OperatorFactory:
 def build_operator(wing: Wing, load_rows: np.ndarray) -> Operator:
     """Assemble ``A(p) = A0 + p A1`` (docs/theory.md section 5.5); see `OperatorFactory`."""
     return uniform_factory(wing)(load_rows)
+
+
+def operator_change(a: Operator, b: Operator) -> float:
+    """Relative change from operator a to b [-]: the larger Frobenius-norm change of A0
+    and of A1 (inf for different state layouts, FW and WR). Two chains of different
+    pieces (a varying segment cut into another number of Magnus steps, as a taper's
+    chain is where the sweep moves its n-th frequency) are compared on their operators
+    along the span (`_chain_change`)."""
+    if a.A0.shape != b.A0.shape:
+        return _chain_change(a, b)
+    return max(np.linalg.norm(b.A0 - a.A0) / np.linalg.norm(a.A0),
+               np.linalg.norm(b.A1 - a.A1) / np.linalg.norm(a.A1))
+
+
+def _chain_change(a: Operator, b: Operator) -> float:
+    """`operator_change` of two chains of different pieces [-]: the Frobenius-norm change
+    of ``A0(eta)`` and of ``A1(eta)`` over the nodes of both chains (each chain's operator
+    at a point: its piece's, constant on a uniform piece, the quadratic through the three
+    Gauss nodes on a Magnus step), the stores' transfers included; inf unless both are
+    chains of the same state, root and tip, with their stores (POINT pieces) at the same
+    stations."""
+    la, lb = a.layout, b.layout
+    if (la is None or lb is None or a.A0.shape[1:] != b.A0.shape[1:]
+            or not (np.array_equal(la.root, lb.root) and np.array_equal(la.tip, lb.tip))):
+        return np.inf
+    pa, pb = la.kinds == POINT, lb.kinds == POINT
+    if np.count_nonzero(pa) != np.count_nonzero(pb) or not np.array_equal(
+            la.ends[:-1][pa], lb.ends[:-1][pb]):
+        return np.inf
+    eta = np.union1d(_node_positions(la), _node_positions(lb))
+    change = 0.0
+    for pair in ((a.A0, b.A0), (a.A1, b.A1)):
+        xa, xb = (np.concatenate([_along_span(A, op.layout, eta),
+                                  A[op.layout.first_node[op.layout.kinds == POINT]]])
+                  for A, op in zip(pair, (a, b), strict=True))
+        change = max(change, np.linalg.norm(xb - xa) / np.linalg.norm(xa))
+    return float(change)
+
+
+def _node_positions(layout) -> np.ndarray:
+    """The eta of a chain's finite nodes: a uniform piece's middle, a Magnus step's
+    Gauss nodes."""
+    out = []
+    for j in layout.finite:
+        e0, e1 = layout.ends[j], layout.ends[j + 1]
+        at = MAGNUS_NODES if layout.kinds[j] == MAGNUS else np.array([0.5])
+        out += list(e0 + (e1 - e0) * at)
+    return np.array(out)
+
+
+def _along_span(A: np.ndarray, layout, eta: np.ndarray) -> np.ndarray:
+    """The operator (len(eta), n, n) of a chain of node matrices A (a piece's times its
+    length) at the points eta of its finite pieces (`_chain_change`)."""
+    finite = layout.finite
+    starts = layout.ends[finite]
+    k = finite[np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)]
+    out = np.empty((len(eta), *A.shape[1:]))
+    for i, (j, x) in enumerate(zip(k, eta, strict=True)):
+        e0, h = layout.ends[j], layout.ends[j + 1] - layout.ends[j]
+        first = layout.first_node[j]
+        if layout.kinds[j] != MAGNUS:
+            out[i] = A[first] / h
+            continue
+        s, c = (x - e0) / h, MAGNUS_NODES  # Lagrange weights through the Gauss nodes
+        w = [np.prod([(s - c[m]) / (c[q] - c[m]) for m in range(3) if m != q])
+             for q in range(3)]
+        out[i] = np.tensordot(w, A[first:first + 3], axes=1) / h
+    return out

@@ -42,7 +42,6 @@ from ..model.operator import Operator
 from ..model.span import operator_factory
 from ..model.wing import PROBE_MODES, Wing, bending_frequency, torsion_frequency
 from ..numerics.determinant import Determinant, null_solution, secant_det
-from ..numerics.piecewise import MAGNUS, MAGNUS_NODES, POINT
 from ..numerics.roots import (
     SPLIT,
     bracketed_real_root,
@@ -106,8 +105,11 @@ class ModesResult:
     n_det : determinant evaluations used [-] (0 when taken from the cache)
     omega_max : upper end of the scanned range [rad/s]
     success : ``n_modes`` frequencies found;  message : what went wrong ("" if nothing)
-    verified : the count is certified by the argument principle;  reason : why not
-    ("" when it is)
+    verified : the count is certified by the argument principle (of the lowest
+    ``certified`` frequencies: none is missed below the highest of them);  reason : why
+    not ("" when it is)
+    certified : the frequencies the count covers [-] (all, but the extra modes of a modal
+    basis: `natural_frequencies`'s ``certified``)
     """
 
     frequencies: tuple[float, ...]
@@ -118,11 +120,14 @@ class ModesResult:
     message: str = ""
     verified: bool = True
     reason: str = ""
+    certified: int | None = None
     #: derived (`results.Result`): "ok", or "incomplete" (fewer modes than asked for)
     status: str = field(init=False, default="ok", repr=False)
 
     def __post_init__(self):
         object.__setattr__(self, "status", "ok" if self.success else "incomplete")
+        if self.certified is None:
+            object.__setattr__(self, "certified", len(self.frequencies))
 
     @property
     def frequencies_hz(self) -> tuple[float, ...]:
@@ -275,7 +280,7 @@ def refuse_rigid_body(wing: Wing, solver: str, modes: ModesResult | None = None)
 
 def natural_frequencies(
     wing: Wing | Problem, n_modes: int | None = None, *, omega_max: float | None = None,
-    guess=None,
+    guess=None, certified: int | None = None,
 ) -> ModesResult:
     """The lowest natural frequencies of the wing, none missed (docs/theory.md section 6.1).
 
@@ -286,12 +291,21 @@ def natural_frequencies(
     omega_max : instead, every frequency below this bound [rad/s]
     guess : frequencies of a neighbouring wing [rad/s] (at least ``n_modes``): continue
         them instead of scanning (module docstring); ignored with ``omega_max``
+    certified : only the lowest this many frequencies certified by the argument
+        principle's count (default all ``n_modes``; all with ``omega_max``): the others
+        are the extra modes of a modal basis (`flutter.modal_search.MODAL_EXTRA`), found
+        by the scan's sign changes or the continuation's secant and parity, where a
+        missed one would only change the basis, whose crossings are solved and checked
+        on the exact determinant (the count's contour winds by about pi per root: three
+        extra roots cost a third more evaluations)
     """
     analysis = wing.analysis if isinstance(wing, Problem) else Analysis()
     wing = wing.wing if isinstance(wing, Problem) else wing
     n_modes = analysis.n_modes if n_modes is None else n_modes
+    certified = n_modes if certified is None or omega_max is not None else min(certified,
+                                                                               n_modes)
     op = modal_operator(wing, analysis.n_modes)
-    key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, n_modes, omega_max,
+    key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, n_modes, certified, omega_max,
            None if op.layout is None else op.layout.key())
     hit = MODES.get(key)
     if hit is not None and (hit.verified or guess is not None):
@@ -299,83 +313,17 @@ def natural_frequencies(
     det = Determinant(op, direct=True)
     res = None
     if guess is not None and omega_max is None and len(guess) >= n_modes:
-        res = _continued(wing, det, np.asarray(guess[:n_modes], dtype=float))
+        res = _continued(wing, det, np.asarray(guess[:n_modes], dtype=float), certified)
     if res is None:
-        res = _scanned(wing, det, n_modes, omega_max)
+        res = _scanned(wing, det, n_modes, omega_max, certified)
     MODES.put(key, res)
     return res
 
 
-def operator_change(a: Operator, b: Operator) -> float:
-    """Relative change from operator a to b [-]: the larger Frobenius-norm change of A0
-    and of A1 (inf for different state layouts, FW and WR). Two chains of different
-    pieces (a varying segment cut into another number of Magnus steps, as a taper's
-    chain is where the sweep moves its n-th frequency) are compared on their operators
-    along the span (`_chain_change`)."""
-    if a.A0.shape != b.A0.shape:
-        return _chain_change(a, b)
-    return max(np.linalg.norm(b.A0 - a.A0) / np.linalg.norm(a.A0),
-               np.linalg.norm(b.A1 - a.A1) / np.linalg.norm(a.A1))
-
-
-def _chain_change(a: Operator, b: Operator) -> float:
-    """`operator_change` of two chains of different pieces [-]: the Frobenius-norm change
-    of ``A0(eta)`` and of ``A1(eta)`` over the nodes of both chains (each chain's operator
-    at a point: its piece's, constant on a uniform piece, the quadratic through the three
-    Gauss nodes on a Magnus step), the stores' transfers included; inf unless both are
-    chains of the same state, root and tip, with their stores (POINT pieces) at the same
-    stations."""
-    la, lb = a.layout, b.layout
-    if (la is None or lb is None or a.A0.shape[1:] != b.A0.shape[1:]
-            or not (np.array_equal(la.root, lb.root) and np.array_equal(la.tip, lb.tip))):
-        return np.inf
-    pa, pb = la.kinds == POINT, lb.kinds == POINT
-    if np.count_nonzero(pa) != np.count_nonzero(pb) or not np.array_equal(
-            la.ends[:-1][pa], lb.ends[:-1][pb]):
-        return np.inf
-    eta = np.union1d(_node_positions(la), _node_positions(lb))
-    change = 0.0
-    for pair in ((a.A0, b.A0), (a.A1, b.A1)):
-        xa, xb = (np.concatenate([_along_span(A, op.layout, eta),
-                                  A[op.layout.first_node[op.layout.kinds == POINT]]])
-                  for A, op in zip(pair, (a, b), strict=True))
-        change = max(change, np.linalg.norm(xb - xa) / np.linalg.norm(xa))
-    return float(change)
-
-
-def _node_positions(layout) -> np.ndarray:
-    """The eta of a chain's finite nodes: a uniform piece's middle, a Magnus step's
-    Gauss nodes."""
-    out = []
-    for j in layout.finite:
-        e0, e1 = layout.ends[j], layout.ends[j + 1]
-        at = MAGNUS_NODES if layout.kinds[j] == MAGNUS else np.array([0.5])
-        out += list(e0 + (e1 - e0) * at)
-    return np.array(out)
-
-
-def _along_span(A: np.ndarray, layout, eta: np.ndarray) -> np.ndarray:
-    """The operator (len(eta), n, n) of a chain of node matrices A (a piece's times its
-    length) at the points eta of its finite pieces (`_chain_change`)."""
-    finite = layout.finite
-    starts = layout.ends[finite]
-    k = finite[np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)]
-    out = np.empty((len(eta), *A.shape[1:]))
-    for i, (j, x) in enumerate(zip(k, eta, strict=True)):
-        e0, h = layout.ends[j], layout.ends[j + 1] - layout.ends[j]
-        first = layout.first_node[j]
-        if layout.kinds[j] != MAGNUS:
-            out[i] = A[first] / h
-            continue
-        s, c = (x - e0) / h, MAGNUS_NODES  # Lagrange weights through the Gauss nodes
-        w = [np.prod([(s - c[m]) / (c[q] - c[m]) for m in range(3) if m != q])
-             for q in range(3)]
-        out[i] = np.tensordot(w, A[first:first + 3], axes=1) / h
-    return out
-
-
-def _continued(wing: Wing, det: Determinant, guess: np.ndarray) -> ModesResult | None:
-    """The roots continued from ``guess`` by a batched secant, or None if doubtful."""
+def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
+               certified: int) -> ModesResult | None:
+    """The roots continued from ``guess`` by a batched secant, or None if doubtful; the
+    lowest ``certified`` of them counted (`natural_frequencies`)."""
     omega_low = _scan_start(wing)  # below every natural frequency: the first probe
     # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
     # iterates only gain rounding-level imaginary parts from the log's phase
@@ -414,6 +362,9 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray) -> ModesResult |
 
     if _zeros_below(f, omega_low, L[0]) != 0:
         return None
+    if certified < len(w):  # counted to the parity probe above the last certified root
+        pieces = _pieces(wing, f, probes[:certified + 1], L[:certified + 1])
+        return _agree(wing, det, w, probes, pieces, certified)
     pieces = _pieces(wing, f, probes, L)
     a, b, n = pieces[-1]
     if probes[-1] == wide and wide > tight and n is not None \
@@ -424,15 +375,26 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray) -> ModesResult |
         probes[-1], L[-1] = tight, det(np.array([tight**2]))[0]
         pieces = [p for p in pieces if p[1] <= probes[i]] + _pieces(wing, f, probes[i:],
                                                                     L[i:])
+    return _agree(wing, det, w, probes, pieces, certified)
+
+
+def _agree(wing: Wing, det: Determinant, w: np.ndarray, probes: np.ndarray, pieces,
+           certified: int) -> ModesResult | None:
+    """The continued roots w [rad/s] as a result if every counted piece (a, b, count)
+    holds as many of them as it counts, else None."""
     for a, b, n in pieces:
         if n != np.count_nonzero((w > a) & (w < b)):
             return None
     return ModesResult(frequencies=tuple(float(x) for x in w), omega_h=wing.omega_h,
-                       n_det=det.n_det, omega_max=float(probes[-1]), verified=True)
+                       n_det=det.n_det, omega_max=float(probes[-1]), verified=True,
+                       certified=certified)
 
 
-def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None):
-    """The scan of the module docstring, certified by the argument principle from zero."""
+def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None,
+             certified: int):
+    """The scan of the module docstring, certified by the argument principle from zero
+    up to the first grid point above its ``certified``-th sign change (every point
+    scanned with ``omega_max``)."""
     def f(w):  # log det D(omega^2): entire in omega, real on the real axis
         return det(w * w)
 
@@ -469,19 +431,27 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
             break
         if len(roots) == 0 and w_lo > 1e4 * wing.totals.omega_h:
             break
-    # the argument principle counts every root in (w_start, w_lo), close pairs included
+    # the argument principle counts every root in (w_start, w_top), close pairs included
     # (`_certified`), as `_below_start` did below w_start
-    roots, total, verified = _certified(wing, f, logf, np.array(xs), np.array(ls),
-                                        sorted(set(roots)))
+    roots = sorted(set(roots))
+    xs, ls = np.array(xs), np.array(ls)
+    top = len(xs)
+    if certified < n_modes and omega_max is None and roots:
+        last = roots[min(max(certified - rigid - len(low), 1), len(roots)) - 1]
+        top = max(int(np.searchsorted(xs, last, side="right")) + 1, 2)
+    w_top, extra = xs[top - 1], [r for r in roots if r >= xs[top - 1]]
+    roots, total, verified = _certified(wing, f, logf, xs[:top], ls[:top],
+                                        [r for r in roots if r < w_top])
+    counted = rigid + len(low) + len(roots)
     reason = "" if verified else (
         "the argument principle's count of natural frequencies below "
-        f"{w_lo:.6g} rad/s could not be resolved" if total is None else
-        f"the argument principle counts {total} natural frequencies below {w_lo:.6g} "
+        f"{w_top:.6g} rad/s could not be resolved" if total is None else
+        f"the argument principle counts {total} natural frequencies below {w_top:.6g} "
         f"rad/s, {len(roots)} were isolated")
     if below is None:
         verified, reason = False, ("the count of natural frequencies below the scan's "
                                    f"start {w_start:.6g} rad/s is not resolved")
-    roots = [0.0] * rigid + low + roots
+    roots = [0.0] * rigid + low + roots + extra
     if omega_max is None:
         roots = roots[:n_modes]
     ok = omega_max is not None or len(roots) >= n_modes
@@ -493,6 +463,7 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
         success=ok,
         verified=verified,
         reason=reason,
+        certified=min(counted, len(roots)),
         message=("" if ok else f"found {len(roots)} of {n_modes} modes")
         + ("" if verified else f" (not verified: {reason})"),
     )

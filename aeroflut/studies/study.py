@@ -39,10 +39,11 @@ from ..errors import ConfigError
 from ..io.config import parse_override, problem_from_dict, read_yaml
 from ..io.problem import Problem
 from ..io.stations import read_tables
+from ..model.operator import operator_change
 from ..solvers.divergence import DivergenceResult, divergence
 from ..solvers.flutter import FlutterResult, flutter
 from ..solvers.instability import divergence_of, flutter_of
-from ..solvers.modes import CONTINUE_CHANGE, modal_operator, operator_change
+from ..solvers.modes import CONTINUE_CHANGE, modal_operator
 from .critical import critical_speed
 from .derived import Derived, parse_derived
 from .parameters import config_parameters, sensitivities

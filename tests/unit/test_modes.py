@@ -108,7 +108,8 @@ def test_sweeps_continue_only_from_a_near_operator():
     """`study.sweep_point` continues a neighbour only within CONTINUE_CHANGE of its
     in-vacuo operator: after a distant wing a point is computed cold (the bytes of a cold
     point), after a near one it is continued."""
-    from aeroflut.solvers.modes import CONTINUE_CHANGE, modal_operator, operator_change
+    from aeroflut.model.operator import operator_change
+    from aeroflut.solvers.modes import CONTINUE_CHANGE, modal_operator
     from aeroflut.studies.study import sweep_point
 
     far, wing = _fig04_wing(4.0, 50.0), _fig04_wing(13.0, 100.0)
@@ -135,7 +136,8 @@ def test_chains_of_other_steps_continue_along_the_span():
     matrices): its operators are compared along the span, which gives the change of two
     chains of equal steps, so the sweep continues across the step, with the cold result;
     other states, or stores elsewhere, are not compared (inf)."""
-    from aeroflut.solvers.modes import CONTINUE_CHANGE, modal_operator, operator_change
+    from aeroflut.model.operator import operator_change
+    from aeroflut.solvers.modes import CONTINUE_CHANGE, modal_operator
     from aeroflut.studies.study import sweep_point
 
     tapered = ROOT / "configs" / "goland_tapered.yaml"
@@ -235,3 +237,26 @@ def test_the_count_costs_no_more_than_one_ellipse(goland):
     determinants (252 with the one ellipse from the scan's start)."""
     aeroflut.clear_caches()
     assert aeroflut.natural_frequencies(goland, 6).n_det <= 252
+
+
+@pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
+def test_a_modal_basis_counts_only_its_branches_modes(config):
+    """``certified=6`` of 9 modes (the modal search's basis: MODAL_EXTRA more modes than
+    branches) gives the frequencies of the count over all nine, scanned or continued,
+    each certified for the lowest six, for fewer evaluations; a guess that skips two
+    roots below the sixth is still refused."""
+    wing, guess, cold, warm = cold_and_continued(ROOT / "configs" / config,
+                                                 "inertia.cg_offset", 0.2, 0.202, 9)
+    aeroflut.clear_caches()
+    cold6 = aeroflut.natural_frequencies(wing, 9, certified=6)
+    aeroflut.clear_caches()
+    warm6 = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=6)
+    assert cold.certified == warm.certified == 9
+    for full, part in ((cold, cold6), (warm, warm6)):
+        assert part.verified and part.certified == 6
+        assert part.frequencies == full.frequencies
+        assert part.n_det < full.n_det
+    aeroflut.clear_caches()
+    skipped = np.array(guess)[[0, 1, 4, 5, 6, 7, 8]]  # modes 3 and 4 left out
+    res = aeroflut.natural_frequencies(wing, 7, guess=skipped, certified=6)
+    assert res.verified and res.frequencies == cold.frequencies[:7]

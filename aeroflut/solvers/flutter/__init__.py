@@ -56,10 +56,11 @@ def _tracking(prob: FlutterProblem, opts, guess):
 
 
 def _modal(prob: FlutterProblem, opts, guess):
-    """The modal search on MODAL_EXTRA more modes than branches, exact tracking where it
-    is not possible; returns as `_tracking`."""
+    """The modal search on MODAL_EXTRA more modes than branches (the count certifies the
+    branches' modes, `modes.natural_frequencies`'s ``certified``), exact tracking where
+    it is not possible; returns as `_tracking`."""
     modes: ModesResult = natural_frequencies(prob.problem, opts.n_modes + MODAL_EXTRA,
-                                             guess=guess)
+                                             guess=guess, certified=opts.n_modes)
     refuse_rigid_body(prob.problem.wing, "flutter", modes)
     prob.count.n += modes.n_det
     try:
