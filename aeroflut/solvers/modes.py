@@ -294,7 +294,8 @@ def natural_frequencies(
     certified : only the lowest this many frequencies certified by the argument
         principle's count (default all ``n_modes``; all with ``omega_max``): the others
         are the extra modes of a modal basis (`flutter.modal_search.MODAL_EXTRA`), found
-        by the scan's sign changes or the continuation's secant and parity, where a
+        by the scan's sign changes or the continuation's secant (distinct, in order;
+        the parity and the count end between the last certified root and the next), where a
         missed one would only change the basis, whose crossings are solved and checked
         on the exact determinant (the count's contour winds by about pi per root: three
         extra roots cost a third more evaluations)
@@ -336,6 +337,10 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
           and np.all(np.abs(w - guess) <= GUESS_MOVE * guess))
     if not ok:
         return None
+
+    def f(z):
+        return det(z * z)
+
     # parity: det D changes sign at every (simple) root, so from near omega = 0 to
     # between the first two roots, between each next pair, and to the last probe above
     # the last root, the sign must flip once; an odd number of roots skipped in an
@@ -344,6 +349,14 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
     # passes no closer to it than to the others), or, where a next root lies that close
     # (the parity or the count shows it), DISTINCT above it
     mids = np.concatenate([[omega_low], (w[:-1] + w[1:]) / 2])
+    if certified < len(w):  # the basis's extra roots are neither probed nor counted: the
+        # parity and the count end between the last certified root and the next
+        probes = mids[:certified + 1]
+        L = det(probes**2)
+        sign = np.cos(L.imag)
+        if not np.all(sign[:-1] * sign[1:] < 0) or _zeros_below(f, omega_low, L[0]) != 0:
+            return None
+        return _agree(wing, det, w, probes, _pieces(wing, f, probes, L), certified)
     tight = w[-1] * (1 + DISTINCT)
     wide = max(w[-1] + LAST_PROBE * _frequency_step(wing, w[-1]), tight)
     probes = np.append(mids, wide)
@@ -357,14 +370,8 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
             return None
     # parity cannot see an even number of skipped roots: the argument principle's count
     # can, from zero: none below the first probe, and in each piece the roots continued
-    def f(z):
-        return det(z * z)
-
     if _zeros_below(f, omega_low, L[0]) != 0:
         return None
-    if certified < len(w):  # counted to the parity probe above the last certified root
-        pieces = _pieces(wing, f, probes[:certified + 1], L[:certified + 1])
-        return _agree(wing, det, w, probes, pieces, certified)
     pieces = _pieces(wing, f, probes, L)
     a, b, n = pieces[-1]
     if probes[-1] == wide and wide > tight and n is not None \

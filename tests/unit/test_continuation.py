@@ -27,8 +27,11 @@ GOLAND = CONFIGS / "goland.yaml"
 
 
 def test_chunks_are_fixed_by_the_grid():
-    assert [chunk_length(n) for n in (1, 2, 4, 5, 20, 64, 65, 10**5)] \
-        == [1, 1, 2, 3, 10, 32, 32, 32]
+    lengths = {n: chunk_length(n) for n in (1, 2, 4, 5, 20, 64, 65, 100, 129, 500, 10**5)}
+    assert lengths == {1: 1, 2: 1, 4: 2, 5: 3, 20: 10, 64: 32, 65: 33, 100: 50, 129: 43,
+                       500: 63, 10**5: 64}
+    for n, c in lengths.items():  # equal chunks, the last shorter by less than one a chunk
+        assert c <= CHUNK_POINTS and 0 <= -n % c < -(-n // c)
     c = CHUNK_POINTS
     assert continues(0, 1) and not continues(None, 0) and not continues(c - 1, c)
     assert not continues(3, 5)  # a gap (a resumed point): cold

@@ -7,8 +7,8 @@ yielding results as they complete, in any order; ``tasks`` is a sequence of
 :func:`evaluate_batch`) so that an exception in ``evaluate`` becomes an error result.
 
 A sweep point continues the last ones (`studies.study.sweep_point`) only within its
-*chunk*: `chunk_length` consecutive points of the grid (by index: CHUNK_POINTS, fewer
-in a grid of fewer than CHUNKS_MIN chunks), fixed by the grid alone.
+*chunk*: `chunk_length` consecutive points of the grid (by index: at most CHUNK_POINTS,
+chunks of equal length, at least CHUNKS_MIN of them), fixed by the grid alone.
 `evaluate_point` starts a chunk cold (`caches.NEIGHBOUR` emptied for this thread) at
 its first point, and wherever the point before it in the grid was not the last one this
 thread evaluated; an executor sends whole chunks to a worker, in order (`batches`).
@@ -99,18 +99,22 @@ def _interrupt_behind(exc: BaseException) -> KeyboardInterrupt | None:
     return None
 
 
-#: consecutive grid points continued from one another (a chunk, module docstring); the
-#: first of each is solved cold (a scan of the natural frequencies and of lambda_div) [-]
-CHUNK_POINTS = 32
+#: most consecutive grid points continued from one another (a chunk, module docstring);
+#: the first of each is solved cold (a scan of the natural frequencies and of lambda_div,
+#: about 300 evaluations more than a continued point) [-]
+CHUNK_POINTS = 64
 #: a grid has at least this many chunks where it has that many points, so that a small
 #: sweep of dear points still runs on two workers [-]
 CHUNKS_MIN = 2
 
 
 def chunk_length(n_points: int) -> int:
-    """The points of a chunk of a grid of ``n_points`` points: CHUNK_POINTS, fewer where
-    the grid would have fewer than CHUNKS_MIN chunks (at least 1) [-]."""
-    return max(1, min(CHUNK_POINTS, -(-n_points // CHUNKS_MIN)))
+    """The points of a chunk of a grid of ``n_points`` points [-]: the grid cut into
+    chunks of equal length (the last shorter by less than one point a chunk, so that
+    workers get equal shares), as few as keep them within CHUNK_POINTS, but at least
+    CHUNKS_MIN where the grid has that many points (at least 1)."""
+    n_chunks = max(CHUNKS_MIN, -(-n_points // CHUNK_POINTS))
+    return max(1, -(-n_points // n_chunks))
 
 
 def chunk_of(tasks) -> int:
