@@ -37,8 +37,9 @@ at once in one process):
                       inertia, the density or the damping solves it once). Safe: a lock.
     MODAL_MODELS      `ModalModel` by structure and frequencies (`solvers.modal`). Safe:
                       a lock.
-    NEIGHBOUR         the in-vacuo operator, the frequencies and the divergence roots of
-                      the last sweep points of each kind of wing, continued by the next
+    NEIGHBOUR         the in-vacuo operator, the frequencies, the flutter crossings and
+                      the divergence roots of the last sweep points of each kind of wing,
+                      continued by the next
                       (`studies.study`), emptied at the start of each chunk of a sweep's
                       grid (`studies.sweep.evaluation`). Safe: one store per thread
                       (`ThreadStore`: each thread continues its own chunk).

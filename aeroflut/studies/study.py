@@ -87,10 +87,12 @@ def sweep_point(problem: Problem) -> tuple[FlutterResult, DivergenceResult]:
     """The critical flutter onset and the divergence of one sweep point (``analysis.search:
     auto`` means the modal search here), continuing the last points of this thread's chunk.
 
-    The in-vacuo operator, the frequencies and the divergence root of the last HISTORY
-    points of each kind of wing are kept (`caches.NEIGHBOUR`, emptied at the start of
-    each chunk of the grid, `sweep.evaluation.CHUNK_POINTS`). The next point predicts its
-    frequencies and its lambda_div by extrapolating the last three quadratically (the
+    The in-vacuo operator, the frequencies, the flutter crossings and the divergence root
+    of the last HISTORY points of each kind of wing are kept (`caches.NEIGHBOUR`, emptied
+    at the start of each chunk of the grid, `sweep.evaluation.chunk_length`). The next
+    point predicts its frequencies, its crossings (`predicted_crossings`: where the modal
+    search's Newton starts, about one iteration less) and its lambda_div by
+    extrapolating the last three quadratically (the
     last two linearly at the second point of a chunk; `extrapolated`: a polynomial in
     the point index, a step of the implicit function theorem's second order along a
     uniform sweep, which leaves the secant about one iteration less per root) and
@@ -112,13 +114,40 @@ def sweep_point(problem: Problem) -> tuple[FlutterResult, DivergenceResult]:
     op = modal_operator(problem.wing, analysis.n_modes)
     last = NEIGHBOUR.get(kind)
     near = last is not None and operator_change(last[0], op) <= CONTINUE_CHANGE
-    fr = flutter(problem, search=search, guess=extrapolated(last[1]) if near else None)
+    fr = flutter(problem, search=search, guess=extrapolated(last[1]) if near else None,
+                 starts=predicted_crossings(last[3]) if near else None)
     roots = () if last is None else last[2]
     dr = divergence(problem, guess=extrapolated(roots))
     bases = (*(last[1] if near else ())[-HISTORY + 1:], fr.basis)
+    crossings = (*(last[3] if near else ())[-HISTORY + 1:], crossing_keys(fr))
     roots = (*roots[-HISTORY + 1:], dr.lambda_div) if dr.lambda_div is not None else ()
-    NEIGHBOUR.put(kind, (op, bases, roots))
+    NEIGHBOUR.put(kind, (op, bases, roots, crossings))
     return fr, dr
+
+
+def crossing_keys(result: FlutterResult) -> dict[tuple[int, bool], tuple[float, float]]:
+    """{(mode, onset): (k [-], omega [rad/s])} of the result's crossings, but those whose
+    branch has two of that direction (the key would not tell them apart)."""
+    seen: dict = {}
+    for c in result.crossings:
+        key = (c.mode, c.onset)
+        seen[key] = None if key in seen else (c.reduced_frequency, c.frequency)
+    return {key: x for key, x in seen.items() if x is not None}
+
+
+def predicted_crossings(history: Sequence[dict]) -> dict[tuple[int, bool], Any]:
+    """The next point's crossings (`flutter`'s ``starts``) from those of the last points
+    (`crossing_keys`): each crossing of the last point `extrapolated` from its values
+    at the points before it that have it too."""
+    out = {}
+    for key in history[-1] if history else ():
+        values = []
+        for point in reversed(history):
+            if key not in point:
+                break
+            values.insert(0, point[key])
+        out[key] = tuple(float(x) for x in extrapolated(values))
+    return out
 
 
 def extrapolated(history: Sequence) -> Any:

@@ -10,7 +10,12 @@ import pytest
 import aeroflut
 from aeroflut.caches import NEIGHBOUR, ThreadStore, clear_caches
 from aeroflut.solvers.divergence import divergence
-from aeroflut.studies.study import extrapolated, sweep_point
+from aeroflut.studies.study import (
+    crossing_keys,
+    extrapolated,
+    predicted_crossings,
+    sweep_point,
+)
 from aeroflut.studies.sweep import run_sweep
 from aeroflut.studies.sweep.evaluation import (
     CHUNK_POINTS,
@@ -203,3 +208,41 @@ def test_resumed_and_reversed_sweeps_write_the_bytes_of_a_fresh_one(tmp_path):
     wing_sweep(base, grid, rev, jobs=1, progress=False, executor=backwards)
     assert rev.read_bytes() == fresh.read_bytes()
     assert pd.read_csv(fresh)["verified"].all()
+
+
+def test_crossings_are_predicted_per_branch_and_direction():
+    """`predicted_crossings` extrapolates each crossing of the last point from the points
+    before it that have it; a branch with two crossings of one direction is not keyed."""
+    history = [{(1, True): (0.30, 70.0)},
+               {(1, True): (0.29, 71.0), (2, False): (0.5, 100.0)},
+               {(1, True): (0.27, 72.0), (2, False): (0.6, 101.0)}]
+    pred = predicted_crossings(history)
+    assert pred[(1, True)] == pytest.approx((0.24, 73.0), rel=1e-12)  # quadratic
+    assert pred[(2, False)] == pytest.approx((0.7, 102.0), rel=1e-12)  # linear
+    assert predicted_crossings([]) == {}
+
+    class Point:
+        def __init__(self, mode, onset, k):
+            self.mode, self.onset, self.reduced_frequency, self.frequency = mode, onset, k, 1.0
+
+    class Result:
+        crossings = [Point(1, True, 0.1), Point(1, False, 0.2), Point(1, True, 0.3),
+                     Point(2, True, 0.4)]
+
+    assert crossing_keys(Result()) == {(1, False): (0.2, 1.0), (2, True): (0.4, 1.0)}
+
+
+@pytest.mark.parametrize("where", ["exact", "off the interval"])
+def test_a_predicted_crossing_starts_the_newton_of_its_branch(where):
+    """The modal search's Newton starts from a predicted crossing of the same branch and
+    direction: from the exact one it takes fewer evaluations; one outside the modal
+    crossing's k interval is ignored; the crossing's bits are the same either way."""
+    problem = aeroflut.load_config(CONFIGS / "goland.yaml")
+    clear_caches()
+    cold = aeroflut.flutter(problem, search="modal")
+    f = cold.flutter
+    k = f.reduced_frequency * (1 if where == "exact" else 3)
+    clear_caches()
+    warm = aeroflut.flutter(problem, search="modal", starts={(f.mode, True): (k, f.frequency)})
+    assert warm.flutter == f and warm.crossings == cold.crossings
+    assert (warm.n_det < cold.n_det) == (where == "exact")

@@ -44,10 +44,10 @@ from .tracking import tracked_crossings
 __all__ = ["Branch", "FlutterPoint", "FlutterResult", "flutter", "flutter_mode_shape"]
 
 
-def _tracking(prob: FlutterProblem, opts, guess):
+def _tracking(prob: FlutterProblem, opts, guess, starts=None):
     """Exact tracking of the first ``n_modes`` branches: (modes, branches, crossings,
     notes, worst step, search used, fallbacks: how the search changed its way, which no
-    result depends on)."""
+    result depends on); ``starts`` is the modal search's (`flutter`)."""
     modes = natural_frequencies(prob.problem, opts.n_modes, guess=guess)
     refuse_rigid_body(prob.problem.wing, "flutter", modes)
     prob.count.n += modes.n_det  # the flutter solve's count includes its modes'
@@ -55,7 +55,7 @@ def _tracking(prob: FlutterProblem, opts, guess):
             "tracking", [])
 
 
-def _modal(prob: FlutterProblem, opts, guess):
+def _modal(prob: FlutterProblem, opts, guess, starts=None):
     """The modal search on MODAL_EXTRA more modes than branches (the count certifies the
     branches' modes, `modes.natural_frequencies`'s ``certified``), exact tracking where
     it is not possible; returns as `_tracking`."""
@@ -64,7 +64,8 @@ def _modal(prob: FlutterProblem, opts, guess):
     refuse_rigid_body(prob.problem.wing, "flutter", modes)
     prob.count.n += modes.n_det
     try:
-        branches, crossings, notes, worst, fallbacks = modal_flutter(prob, modes, opts)
+        branches, crossings, notes, worst, fallbacks = modal_flutter(prob, modes, opts,
+                                                                     starts)
         return modes, branches, crossings, notes, worst, "modal", fallbacks
     except (Unverified, SolverError) as exc:
         note = f"modal search not possible ({exc}): exact tracking used"
@@ -80,7 +81,7 @@ SEARCH_METHODS = {"auto": _tracking, "tracking": _tracking, "modal": _modal}
 
 def flutter(problem: Problem, *, n_modes: int | None = None, speed_max: float | None = None,
             k_min: float | None = None, k_max: float | None = None,
-            search: str | None = None, guess=None) -> FlutterResult:
+            search: str | None = None, guess=None, starts=None) -> FlutterResult:
     """Flutter speed and frequency of the problem's wing: every g = g_s crossing of the
     first modes.
 
@@ -88,6 +89,10 @@ def flutter(problem: Problem, *, n_modes: int | None = None, speed_max: float | 
     search ("tracking", "modal" or "auto" = "tracking", see the module docstring).
     ``guess``: in-vacuo frequencies of a neighbouring wing [rad/s], e.g.
     `FlutterResult.basis`, continued instead of scanned (`modes.natural_frequencies`).
+    ``starts``: predicted crossings {(mode, onset): (k [-], omega [rad/s])}, e.g.
+    extrapolated from neighbouring wings' (`studies.study.sweep_point`): the modal
+    search's Newton starts from them (`modal_search`); the results do not depend on
+    either (a crossing is polished from its rounded root, `crossings.polish`).
 
     With ``aero.compressibility: prandtl-glauert`` the flutter point is matched
     (`solvers.matched`): the lift-curve slope is that of the flutter speed's own normal
@@ -102,20 +107,20 @@ def flutter(problem: Problem, *, n_modes: int | None = None, speed_max: float | 
         raise ConfigError("search", opts.search, f"one of {', '.join(SEARCHES)}")
     refuse_rigid_body(wing, "flutter")  # a spring of 0, before any work
     if not problem.theory.matched:
-        return _flutter_at(problem, opts, guess)
+        return _flutter_at(problem, opts, guess, starts)
     return matched_point(
-        lambda p: _flutter_at(p, opts, guess),
+        lambda p: _flutter_at(p, opts, guess, starts),
         lambda r: None if r.flutter is None else r.flutter.speed, problem,
         no_point=lambda r, why: replace(r, flutter=None, crossings=(), verified=False,
                                         message=why, reason=why))
 
 
-def _flutter_at(problem: Problem, opts, guess) -> FlutterResult:
+def _flutter_at(problem: Problem, opts, guess, starts=None) -> FlutterResult:
     """`flutter` with the aerodynamics at the theory's fixed Mach number."""
     prob = FlutterProblem(problem)
     wing = problem.wing
     modes, branches, crossings, notes, worst, used, fallbacks = SEARCH_METHODS[opts.search](
-        prob, opts, guess)
+        prob, opts, guess, starts)
     crossings.sort(key=lambda c: c.speed)
     # flutter is where a mode becomes unstable (g from - to +); a recovery crossing
     # (+ to -) is listed but never reported as the flutter point

@@ -188,13 +188,16 @@ def _tasks(br: Branch, step: float, wing) -> list[_Task]:
     return tasks
 
 
-def _modal_search(prob: FlutterProblem, modes: ModesResult, opts):
+def _modal_search(prob: FlutterProblem, modes: ModesResult, opts, starts=None):
     """Branches from the modal V-g problem, crossings solved exactly (module docstring).
 
     Every modal sign change of g is solved by `newton_crossing` from its interpolated
-    (k, omega) and accepted only if the exact root lies in the same k interval (one grid
-    step of margin), within MODAL_FREQUENCY in frequency, with the same direction (exact
-    dg/dk) and is not the root of another modal crossing. Where a modal g may come
+    (k, omega), or from the predicted crossing of its branch and direction (``starts``,
+    `flutter`) where that lies in the same k interval (one grid step of margin) and
+    within MODAL_FREQUENCY of the interpolated frequency (`_start`), and accepted only if
+    the exact root lies in the same k interval (one grid step of margin), within
+    MODAL_FREQUENCY of the interpolated frequency, with the same direction (exact dg/dk)
+    and is not the root of another modal crossing. Where a modal g may come
     within HUMP of g_s without crossing (a hump, `humps.humps`, or the ends of the k
     range), and at the last point of every branch below the stop speed, the exact
     eigenvalue found from the modal one must be within MODAL_CLOSE of it, on the same
@@ -245,7 +248,7 @@ def _modal_search(prob: FlutterProblem, modes: ModesResult, opts):
             solved.add(task)
             try:
                 point = _modal_crossing(prob, branches[task.branch], task.index, step,
-                                        state.roots)
+                                        state.roots, starts)
             except Unverified as exc:
                 state.fail(task.branch, str(exc))
                 continue
@@ -270,14 +273,14 @@ def _modal_search(prob: FlutterProblem, modes: ModesResult, opts):
             state.fail(i, reason)
 
 
-def modal_flutter(prob: FlutterProblem, modes: ModesResult, opts):
+def modal_flutter(prob: FlutterProblem, modes: ModesResult, opts, starts=None):
     """`_modal_search`, with every branch that did not check out tracked exactly instead.
 
     Returns the branches, crossings, notes and worst step measure as `tracked_crossings`,
     and the fallbacks: which branch was tracked exactly and why (no result depends on
     it, `FlutterResult.notes`).
     """
-    branches, crossings, failed, worst = _modal_search(prob, modes, opts)
+    branches, crossings, failed, worst = _modal_search(prob, modes, opts, starts)
     if not failed:
         return branches, crossings, [], worst, []
     redo = sorted(failed)
@@ -321,14 +324,15 @@ def _modal_checks(prob: FlutterProblem, branches, points, humps_at=frozenset()
 
 
 def _modal_crossing(prob: FlutterProblem, br: Branch, j: int, step: float,
-                    roots: list) -> FlutterPoint:
+                    roots: list, starts=None) -> FlutterPoint:
     """The exact crossing of a modal branch between its points j and j + 1, checked
-    (`_modal_search`; `Unverified` if not); ``roots`` collects the exact (k, omega)."""
+    (`_modal_search`; `Unverified` if not); ``roots`` collects the exact (k, omega);
+    ``starts``: predicted crossings (`_modal_search`)."""
     wing = prob.wing
     ks, g, gs = br.k, br.excess, br.structural_damping
     k0, w0 = interpolated_crossing(br, j, log_k=True)
-    root = newton_crossing(prob, k0, w0, (0.5 * ks[j + 1], 2.0 * ks[j]), xtol=MODAL_XTOL,
-                           damping=gs)
+    root = newton_crossing(prob, *_start(starts, br, j, step, k0, w0),
+                           (0.5 * ks[j + 1], 2.0 * ks[j]), xtol=MODAL_XTOL, damping=gs)
     where = f"mode {br.mode}: the modal crossing near V = {br.speed[j]:.4g} m/s"
     if root is None:
         raise Unverified(f"{where} has no exact root")
@@ -344,3 +348,16 @@ def _modal_crossing(prob: FlutterProblem, br: Branch, j: int, step: float,
     k, w = polish(prob, x, gs)
     v = free_stream_speed(w, k, wing.semichord, wing.sweep)
     return FlutterPoint.at(prob.problem, v, w, br.mode, g[j] < 0)
+
+
+def _start(starts, br: Branch, j: int, step: float, k0: float, w0: float):
+    """The Newton start (k [-], omega [rad/s]) of a modal branch's crossing between its
+    points j and j + 1: the predicted crossing of its branch and direction (``starts``,
+    `flutter`) where that lies in the k interval of the accepted roots and within
+    MODAL_FREQUENCY of the interpolated (k0, w0), else (k0, w0)."""
+    start = (starts or {}).get((br.mode, bool(br.excess[j] < 0)))
+    if start is None:
+        return k0, w0
+    k, w = start
+    ok = br.k[j + 1] / step <= k <= br.k[j] * step and abs(w - w0) <= MODAL_FREQUENCY * w0
+    return (k, w) if ok else (k0, w0)
