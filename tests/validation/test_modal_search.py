@@ -82,10 +82,10 @@ def test_a_branch_that_does_not_check_out_is_tracked_exactly(goland, monkeypatch
     exact = aeroflut.flutter(goland, search="tracking")
     real = modal_search._modal_crossing
 
-    def failing(prob, br, j, step, roots):
+    def failing(prob, br, *args):
         if br.mode == exact.flutter.mode:
             raise modal_search.Unverified("forced")
-        return real(prob, br, j, step, roots)
+        return real(prob, br, *args)
 
     monkeypatch.setattr(modal_search, "_modal_crossing", failing)
     res = aeroflut.flutter(goland, search="modal")
