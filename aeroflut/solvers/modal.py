@@ -294,7 +294,11 @@ def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
     shapes, at_store = shapes_all[..., :len(eta)], shapes_all[..., len(eta):]
     rows = factory.mass_rows()
     u = shapes[:, :2]  # virtual displacements [h, theta] (N, 2, nq)
-    M = np.einsum("irq,qrc,jcq,q->ij", u, rows[node_of][:, :, :2], u, weights)
+    # M_ij = sum_q w_q u_i(q) . R_q u_j(q) and the projections below as matrix products
+    # (a many-operand einsum loops over every index in Python's C fallback: slow)
+    nm, nq = u.shape[0], u.shape[2]
+    Ru = np.einsum("qrc,jcq->jrq", rows[node_of][:, :, :2], u)
+    M = (u * weights).reshape(nm, 2 * nq) @ Ru.reshape(nm, 2 * nq).T
     for k, (_, i) in enumerate(stores):
         us = at_store[:, :2, k]
         M = M + us @ rows[i][:, :2] @ us.T
@@ -304,7 +308,9 @@ def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
     own = not np.isnan(strips[:, 2:]).all()  # some section has its own aerodynamics
     breaks = np.cumsum([s.length for s in wing.segments])[:-1] / l if own else ()
     groups, share = _strip_groups(layout, np.array(piece_of), eta, strips[node_of], breaks)
-    proj = np.einsum("qg,irq,jcq->grcij", share * weights[:, None], u, shapes)
+    uw = u[None] * (share * weights[:, None]).T[:, None, None, :]  # (groups, N, 2, nq)
+    proj = (uw.reshape(-1, 2 * nm, nq) @ shapes.reshape(4 * nm, nq).T)
+    proj = proj.reshape(-1, nm, 2, nm, 4).transpose(0, 2, 4, 1, 3)
     model = _model(omega, M, shapes, proj, l * eta, weights, wing.semichord, aero,
                    groups=tuple(groups[:, i].copy() for i in range(4)))
     MODAL_MODELS.put(key, model)
