@@ -294,8 +294,8 @@ def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
     shapes, at_store = shapes_all[..., :len(eta)], shapes_all[..., len(eta):]
     rows = factory.mass_rows()
     u = shapes[:, :2]  # virtual displacements [h, theta] (N, 2, nq)
-    # M_ij = sum_q w_q u_i(q) . R_q u_j(q) and the projections below as matrix products
-    # (a many-operand einsum loops over every index in Python's C fallback: slow)
+    # M_ij = sum_q w_q u_i(q) . R_q u_j(q) and the projections below as matrix products:
+    # an einsum of three or four operands sums over all their indices in one loop
     nm, nq = u.shape[0], u.shape[2]
     Ru = np.einsum("qrc,jcq->jrq", rows[node_of][:, :, :2], u)
     M = (u * weights).reshape(nm, 2 * nq) @ Ru.reshape(nm, 2 * nq).T
