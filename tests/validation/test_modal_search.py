@@ -297,3 +297,31 @@ def test_modal_onset_equals_tracking_on_a_thousand_random_wings(tmp_path):
     assert found.sum() > BATCH_SIZE // 2  # most wings flutter below ONSET's speed_max
     assert np.array_equal(df.tracking_mode[found], df.modal_mode[found])
     np.testing.assert_allclose(modal[found], tracking[found], rtol=1e-13)
+
+
+@pytest.mark.parametrize("config", ["goland.yaml", "goland_stepped_store.yaml"])
+def test_a_basis_that_misses_an_extra_mode_gives_the_same_onset(config, monkeypatch):
+    """The count certifies the branches' own modes only (`MODAL_EXTRA` more enlarge the
+    basis): a basis that skips one of its extra modes (the next root taken instead) is
+    another basis, not a wrong answer; the onset is the tracking's, to its bits."""
+    import dataclasses
+
+    import aeroflut.solvers.flutter as flutter_package
+
+    problem = aeroflut.load_config(CONFIGS / config)
+    aeroflut.clear_caches()
+    exact = aeroflut.flutter(problem, search="tracking")
+    real = flutter_package.natural_frequencies
+
+    def skipping(prob, n_modes, *, guess=None, certified=None, **kw):
+        res = real(prob, n_modes + 1, certified=certified)
+        f = res.frequencies
+        return dataclasses.replace(res, frequencies=f[:n_modes - 2] + f[n_modes - 1:])
+
+    monkeypatch.setattr(flutter_package, "natural_frequencies", skipping)
+    aeroflut.clear_caches()
+    res = aeroflut.flutter(problem, search="modal")
+    full = real(problem, problem.analysis.n_modes + modal_search.MODAL_EXTRA + 1)
+    assert res.basis[-2:] == full.frequencies[-2:]  # the second-last extra mode skipped
+    assert res.search == "modal" and res.verified and not res.notes  # no branch tracked
+    assert res.flutter == exact.flutter
