@@ -176,9 +176,16 @@ def speed_limit(problem: Problem, lambda_div_max: float | None = None) -> float:
     return float(divergence_speed(problem, _qn_from_lambda(problem.wing, lam)))
 
 
+def _qn_terms(wing: Wing) -> tuple[float, float, float, float]:
+    """(cos Lambda, C_kk [N m^2], c [m], l [m]): everything the map lambda -> q_n reads of
+    a wing (`_qn_from_lambda`; part of `caches.DIVERGENCE`'s key)."""
+    return (np.cos(wing.sweep), wing.stiffness.bending_stiffness, wing.chord,
+            wing.semispan)
+
+
 def _qn_from_lambda(wing: Wing, lam: np.ndarray) -> np.ndarray:
-    ckk = wing.stiffness.bending_stiffness
-    return (lam * np.cos(wing.sweep)) ** 2 * ckk / (wing.chord * wing.semispan**3)
+    cos, ckk, chord, l = _qn_terms(wing)
+    return (lam * cos) ** 2 * ckk / (chord * l**3)
 
 
 def torsion_scale(wing: Wing) -> float:
@@ -291,8 +298,7 @@ def _divergence_at(problem: Problem, lam_max: float, guess: float | None = None
     # point whose F is bit for bit one already solved (a sweep over the inertia, the
     # density or the structural damping) takes its root and its certificate
     key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, op.stiff,
-           None if op.layout is None else op.layout.key(), lam.tobytes(), wing.sweep,
-           wing.stiffness.bending_stiffness, wing.chord, wing.semispan)
+           None if op.layout is None else op.layout.key(), lam.tobytes(), _qn_terms(wing))
     hit = DIVERGENCE.get(key)
     if hit is not None:
         return _divergence_result(problem, *hit, n_det=0, lam_max=lam_max)

@@ -29,7 +29,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from functools import partial
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -112,17 +112,32 @@ def sweep_point(problem: Problem) -> tuple[FlutterResult, DivergenceResult]:
     search = "modal" if analysis.search == "auto" else analysis.search
     kind = (problem.wing.restrained, analysis.n_modes, search)
     op = modal_operator(problem.wing, analysis.n_modes)
-    last = NEIGHBOUR.get(kind)
-    near = last is not None and operator_change(last[0], op) <= CONTINUE_CHANGE
-    fr = flutter(problem, search=search, guess=extrapolated(last[1]) if near else None,
-                 starts=predicted_crossings(last[3]) if near else None)
-    roots = () if last is None else last[2]
-    dr = divergence(problem, guess=extrapolated(roots))
-    bases = (*(last[1] if near else ())[-HISTORY + 1:], fr.basis)
-    crossings = (*(last[3] if near else ())[-HISTORY + 1:], crossing_keys(fr))
-    roots = (*roots[-HISTORY + 1:], dr.lambda_div) if dr.lambda_div is not None else ()
-    NEIGHBOUR.put(kind, (op, bases, roots, crossings))
+    last = NEIGHBOUR.get(kind) or _Neighbours(None, (), (), ())
+    near = last.operator is not None and operator_change(last.operator, op) <= CONTINUE_CHANGE
+    bases, crossings = (last.bases, last.crossings) if near else ((), ())
+    fr = flutter(problem, search=search, guess=extrapolated(bases) if near else None,
+                 starts=predicted_crossings(crossings) if near else None)
+    dr = divergence(problem, guess=extrapolated(last.roots))  # whatever the in-vacuo change
+    roots = _appended(last.roots, dr.lambda_div) if dr.lambda_div is not None else ()
+    NEIGHBOUR.put(kind, _Neighbours(op, _appended(bases, fr.basis),
+                                    _appended(crossings, crossing_keys(fr)), roots))
     return fr, dr
+
+
+class _Neighbours(NamedTuple):
+    """What `sweep_point` keeps of the last HISTORY points of a kind of wing: the last
+    in-vacuo operator, and the frequencies (`FlutterResult.basis`), the crossings
+    (`crossing_keys`) and the lambda_div of each point, oldest first."""
+
+    operator: Any
+    bases: tuple
+    crossings: tuple
+    roots: tuple
+
+
+def _appended(history: tuple, value: Any) -> tuple:
+    """The last HISTORY - 1 values of ``history`` and ``value``."""
+    return (*history[-HISTORY + 1:], value)
 
 
 def crossing_keys(result: FlutterResult) -> dict[tuple[int, bool], tuple[float, float]]:

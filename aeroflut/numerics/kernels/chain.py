@@ -144,17 +144,9 @@ def _apply_factor(Om, X, Y, B, theta, W, big, balanced):
     """``X <- expm(Om) X`` in place (Y: workspace of X's shape); returns the growth so far
     (the largest entry of ``big``, the factor and the product). ``balanced``: the factor
     by `dense.expm_balanced` (the determinants), else by `dense.expm` (the transfers)."""
-    n, r = X.shape[0], X.shape[1]
     R = expm_balanced(Om, B, theta, W) if balanced else expm(Om, B, theta, W)
     big = max_abs(R, big)
-    for i in range(n):  # Y = R X in the order of `dense.matmul` (the same bits)
-        ri0 = R[i, 0]
-        for c in range(r):
-            Y[i, c] = ri0 * X[0, c]
-        for k in range(1, n):
-            rik = R[i, k]
-            for c in range(r):
-                Y[i, c] += rik * X[k, c]
+    matmul(R, X, Y)
     X[:, :] = Y
     return max_abs(X, big)
 

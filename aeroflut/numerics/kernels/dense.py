@@ -39,20 +39,20 @@ BALANCE_SWEEPS = 8
 
 @compiled()
 def matmul(a, b, out):
-    """out = a b of two square matrices (n, n) of one type (out none of them).
+    """out = a b of a square matrix a (n, n) and b (n, m) (out none of them).
 
     Row by row, each row of b scaled into the row of out (i-k-j): the inner loop has no
     dependency between its iterations (vectorised, not bound by the latency of one sum),
     and every entry is still summed over k in ascending order, ``((a_i0 b_0j + a_i1 b_1j)
     + a_i2 b_2j) + ...``, so the products have the bits of the dot-product loop."""
-    n = a.shape[0]
+    n, m = a.shape[0], b.shape[1]
     for i in range(n):
         a0 = a[i, 0]
-        for j in range(n):
+        for j in range(m):
             out[i, j] = a0 * b[0, j]  # of a's type: real stacks stay real (4x fewer flops)
         for k in range(1, n):
             aik = a[i, k]
-            for j in range(n):
+            for j in range(m):
                 out[i, j] += aik * b[k, j]
 
 
