@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from aeroflut.model.section import beam_section
+from aeroflut.numerics import piecewise as pw
 
 ROOT = Path(__file__).resolve().parents[1]
 CONFIGS = ROOT / "configs"
@@ -184,3 +185,33 @@ def stretched_sets(aspect_ratio: float, config: Path | None = None) -> list[str]
 
     raw = read_yaml(CONFIGS / "goland.yaml" if config is None else config)
     return [f"{k}={v!r}" for k, v in stretch_overrides(raw, aspect_ratio).items()]
+
+
+def clamped_layout(n: int, kinds) -> pw.Layout:
+    """The layout of a chain of pieces of the given kinds, equal finite lengths, clamped
+    (the first n/2 states at the root, the last n/2 at the tip free)."""
+    kinds = np.asarray(kinds)
+    finite = np.where(kinds == pw.POINT, 0.0, 1.0)
+    ends = np.concatenate([[0.0], np.cumsum(finite) / finite.sum()])
+    return pw.Layout(kinds=kinds, ends=ends, root=np.eye(n)[:, n // 2:],
+                     tip=np.arange(n // 2, n))
+
+
+def random_chain(seed: int, n: int = 6, scale: float = 0.7, stiff: float = 0.0):
+    """(node matrices (3, n_nodes, n, n), layout) of three random complex chains of every
+    kind of piece, random root states; ``stiff``: a boundary layer e^(+-stiff) in the
+    first piece."""
+    rng = np.random.default_rng(seed)
+    kinds = np.array([pw.CONSTANT, pw.POINT, pw.MAGNUS, pw.MAGNUS, pw.CONSTANT, pw.POINT])
+    layout = clamped_layout(n, kinds)
+    layout = pw.Layout(kinds=layout.kinds, ends=layout.ends,
+                       root=np.linalg.qr(rng.standard_normal((n, n // 2)))[0], tip=layout.tip)
+    A = scale * (rng.standard_normal((3, layout.n_nodes, n, n))
+                 + 1j * rng.standard_normal((3, layout.n_nodes, n, n)))
+    for j in np.flatnonzero(kinds == pw.POINT):  # a concentrated mass: nilpotent
+        i = layout.first_node[j]
+        A[:, i] = 0.0
+        A[:, i, n // 2:, : n // 2] = rng.standard_normal((n // 2, n // 2))
+    if stiff:  # a boundary layer in the first piece: e^(+-stiff)
+        A[:, 0] += np.diag(stiff * np.repeat([1.0, -1.0], n // 2))
+    return A, layout

@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SolverError
-from . import piecewise
+from . import chain_solutions, piecewise
 from .basis import GROWTH_MAX, blocks_solution, eigen_basis, logdet, schur_blocks
 from .kernels import chain_polynomial, log_det_expm, secant_expm
 from .roots import secant_log_batch
@@ -273,7 +273,7 @@ def null_solution(A: np.ndarray, n_disp: int, eta: np.ndarray, layout=None,
     The null vector of the same scaled basis as `log_det` (smallest singular vector of M),
     evaluated at every eta at once on the eigenvector path; with ill-conditioned
     eigenvectors the Schur blocks are used. Defined up to a constant factor. With a
-    ``layout``, A holds the node matrices of a chain (`piecewise.null_solutions`).
+    ``layout``, A holds the node matrices of a chain (`chain_solutions.null_solutions`).
     """
     return null_solutions(np.asarray(A)[None], n_disp, eta, layout, stiff)[0]
 
@@ -282,7 +282,7 @@ def null_solutions(A: np.ndarray, n_disp: int, eta: np.ndarray, layout=None,
                    stiff: tuple[int, int] | None = None) -> np.ndarray:
     """`null_solution` for a stack of operators A (m, n, n) at once: (m, n, len(eta))."""
     if layout is not None:
-            return piecewise.null_solutions(A, layout, eta)
+        return chain_solutions.null_solutions(A, layout, eta)
     A = np.asarray(A)  # a real A (in vacuo) keeps LAPACK's faster real eigensolver
     eta = np.asarray(eta, dtype=float)
     _, trusted, (w, V, M, scale, grow) = _eig_path(A, n_disp, stiff)

@@ -64,15 +64,12 @@ from .kernels import (
 
 __all__ = ["CONSTANT", "MAGNUS", "MAGNUS_NODES", "MAGNUS_WEIGHTS", "POINT", "Layout",
            "Polynomial", "exponents", "log_det", "log_det_direct", "magnus6",
-           "null_solutions", "solve", "transfer"]
+           "scaled_systems", "transfer"]
 
 #: the Gauss-Legendre nodes of a MAGNUS step, as fractions of the step, and their weights
 #: on [-1, 1]
 MAGNUS_NODES = 0.5 + np.array([-1.0, 0.0, 1.0]) * np.sqrt(15.0) / 10
 MAGNUS_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 9
-#: a MAGNUS piece is evaluated inside by a partial step marched from its inboard end when
-#: no eigenvalue of its exponent has a real part above this (growth e^7 ~ 1e3 at most)
-MARCH_MAX = 7.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -202,10 +199,10 @@ def _expm(M: np.ndarray) -> np.ndarray:
         from scipy.linalg import expm
 
         return expm(M)
-    return _expm_stack(M[None])[0]
+    return expm_stack(M[None])[0]
 
 
-def _expm_stack(M: np.ndarray) -> np.ndarray:
+def expm_stack(M: np.ndarray) -> np.ndarray:
     """expm of a stack of matrices (m, n, n), compiled where numba is there."""
     if chain_transfer is None:
         from scipy.linalg import expm
@@ -431,88 +428,11 @@ class _System:
             x = x / np.linalg.norm(x)
         return x
 
-    def evaluate(self, x: np.ndarray, eta: np.ndarray) -> np.ndarray:
-        """Y (n, len(eta)) of the solution ``x = [P, c_1, ..., c_M]`` of G."""
-        return _evaluated([self], [x], eta)[0]
 
 
-def _evaluated(systems: list[_System], xs: list[np.ndarray], eta: np.ndarray) -> list:
-    """`_System.evaluate` of systems of one layout, each at its solution x: Y (n, len(eta))
-    each.
-
-    A MAGNUS step whose exponent grows by at most MARCH_MAX is marched from its inboard
-    end (`_march`, the steps of all systems in one call); every other piece is its scaled
-    basis (`_Basis.at`), the pieces of all systems with as many points together (each
-    product the same as alone)."""
-    first = systems[0]
-    layout, n, r, M = first.layout, first.n, first.r, first.M
-    starts, stops = layout.ends[first.finite], layout.ends[first.finite + 1]
-    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, M - 1)
-    s = (eta - starts[which]) / (stops[which] - starts[which])
-    C = np.stack([x[r:].reshape(M, n) for x in xs])  # the coefficients c_k of every piece
-    Y = np.empty((len(systems), n, len(eta)), dtype=complex)
-    magnus = layout.kinds[first.finite] == MAGNUS
-    marched = np.array([magnus & (system.basis.growth() <= MARCH_MAX) for system in systems])
-    schur = np.zeros_like(marched)
-    for q, system in enumerate(systems):
-        schur[q, list(system.basis.schur)] = True
-    w = np.stack([system.basis.w for system in systems])
-    V = np.stack([system.basis.V for system in systems])
-    order = np.argsort(which, kind="stable")  # piece by piece, in the order of eta
-    pieces, start, counts = np.unique(which[order], return_index=True, return_counts=True)
-    for p in np.unique(counts):
-        ks = pieces[counts == p]
-        at = order[start[counts == p][:, None] + np.arange(p)]  # (K, p) points of each
-        q, i = np.nonzero(~marched[:, ks] & ~schur[:, ks])  # the pieces (q, ks[i])
-        k = ks[i]
-        wk = w[q, k]
-        ref = np.where(wk.real > 0, 1.0, 0.0)
-        E = C[q, k][:, :, None] * np.exp(wk[:, :, None] * (s[at[i]][:, None, :]
-                                                           - ref[:, :, None]))
-        Y[q[:, None], :, at[i]] = np.swapaxes(V[q, k] @ E, 1, 2)  # (K, p, n)
-    for q, system in enumerate(systems):
-        for k in system.basis.schur:
-            if not marched[q, k]:
-                at = np.flatnonzero(which == k)
-                Y[q][:, at] = system.basis.at(k, C[q, k], s[at])
-    jobs = []  # (system, points, node matrices, inboard states) of the marched steps
-    for q, system in enumerate(systems):
-        at = order[marched[q, which[order]]]
-        if at.size:
-            ks = which[at]
-            steps, where = np.unique(ks, return_inverse=True)
-            nodes = system.A[layout.first_node[first.finite[ks]][:, None] + np.arange(3)]
-            y0 = (system.basis.inboard[steps] @ C[q, steps][:, :, None])[:, :, 0]
-            jobs.append((q, at, nodes, y0[where.ravel()]))
-    if jobs:
-        marched_y = _march(np.concatenate([job[2] for job in jobs]),
-                           np.concatenate([job[3] for job in jobs]),
-                           np.concatenate([s[job[1]] for job in jobs]))
-        done = 0
-        for q, at, _, _ in jobs:
-            Y[q][:, at] = marched_y[done:done + len(at)].T
-            done += len(at)
-    return list(Y)
-
-
-def _march(nodes: np.ndarray, y0: np.ndarray, s: np.ndarray) -> np.ndarray:
-    """Y (m, n) at the fractions s (m,) of MAGNUS steps, each from its node matrices
-    (m, 3, n, n) and inboard state y0 (m, n): the Magnus step over [0, s], with A at its
-    Gauss nodes from the quadratic through the step's three (all points at once)."""
-    c = MAGNUS_NODES
-    x = s[:, None] * c[None, :]  # (m, 3) the sub-steps' nodes, as fractions of the step
-    # Lagrange weights L[m, g, a] of the step's node a at the sub-node g
-    L = np.ones((len(s), 3, 3))
-    for a in range(3):
-        for b in range(3):
-            if b != a:
-                L[:, :, a] *= (x - c[b]) / (c[a] - c[b])
-    sub = s[:, None, None, None] * np.einsum("mga,maij->mgij", L, nodes)
-    Om = magnus6(sub[:, 0], sub[:, 1], sub[:, 2])
-    return np.einsum("mij,mj->mi", _expm_stack(Om), y0)
-
-
-def _systems(A: np.ndarray, layout: Layout) -> list[_System]:
+def scaled_systems(A: np.ndarray, layout: Layout) -> list[_System]:
+    """The scaled basis's system `_System` of every chain of a stack of node matrices
+    A (..., n_nodes, n, n) (module docstring), flattened."""
     A = np.asarray(A)
     flat = A.reshape(-1, *A.shape[-3:])
     Om = exponents(flat, layout)
@@ -537,7 +457,7 @@ def _banded(Om: np.ndarray, bases: list[_Basis], layout: Layout) -> np.ndarray:
     slot = 0
     for j, kind in enumerate(layout.kinds):
         if kind == POINT:
-            transfers[:, slot] = _expm_stack(Om[:, j]) @ transfers[:, slot]
+            transfers[:, slot] = expm_stack(Om[:, j]) @ transfers[:, slot]
         else:
             slot += 1
     coupling = -transfers[:, 1:M] @ outboard[:, :M - 1]
@@ -559,34 +479,5 @@ def log_det(A: np.ndarray, layout: Layout) -> np.ndarray:
     A = np.asarray(A)
     if not np.all(np.isfinite(A)):
         raise SolverError("the ODE operator has non-finite entries")
-    L = np.array([s.log_det() for s in _systems(A, layout)], dtype=complex)
+    L = np.array([s.log_det() for s in scaled_systems(A, layout)], dtype=complex)
     return L.reshape(A.shape[:-3])
-
-
-def null_solutions(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray:
-    """The nontrivial solutions Y (m, n, len(eta)) at roots of det D, for a stack of chains
-    A (m, n_nodes, n, n): the null vector of G, evaluated at every eta (up to a factor)."""
-    eta = np.asarray(eta, dtype=float)
-    systems = _systems(A, layout)
-    return np.array(_evaluated(systems, [s.null_vector() for s in systems], eta))
-
-
-def solve(A: np.ndarray, layout: Layout, rhs: np.ndarray, eta: np.ndarray):
-    """The solution of one chain A (n_nodes, n, n) with ``Y(1)[tip] = rhs`` (r,), evaluated
-    at eta: (Y (n, len(eta)), 1-norm condition number estimate of G)."""
-    (system,) = _systems(np.asarray(A)[None], layout)
-    b = np.zeros(system.ab.shape[1], dtype=complex)
-    b[system.n * system.M:] = rhs
-    x = system.solve(b)
-    G = _dense(system)
-    cond = float(np.linalg.cond(G, 1)) if system.info == 0 else np.inf
-    return system.evaluate(x, np.asarray(eta, dtype=float)), cond
-
-
-def _dense(system: _System) -> np.ndarray:
-    size = system.ab.shape[1]
-    G = np.zeros((size, size), dtype=complex)
-    i, j = np.indices((size, size))
-    band = (i - j <= system.kl) & (j - i <= system.ku)
-    G[band] = system.ab[system.kl + system.ku + i[band] - j[band], j[band]]
-    return G

@@ -46,8 +46,9 @@ from ..model.flight import dynamic_pressures
 from ..model.operator import OperatorFactory
 from ..model.pieces import section_at
 from ..model.span import SpanFactory, operator_factory, static_strip
+from ..numerics.chain_solutions import solve
 from ..numerics.determinant import schur_path
-from ..numerics.piecewise import Layout, solve
+from ..numerics.piecewise import Layout
 from .divergence import divergence, static_operator
 from .matched import at_speed
 
@@ -333,7 +334,7 @@ def _span_solution(factory: SpanFactory, theory: AerodynamicTheory, op, qn: floa
                    alpha_n: float, eta: np.ndarray):
     """(Y~, condition, observe (len(eta), 4, n), load rows (len(eta), 2, 4), rigid lift [N])
     of a span-varying wing: the augmented system of every node matrix (the rigid loads of
-    its section), solved on the chain's scaled banded matrix (`numerics.piecewise.solve`)."""
+    its section), solved on the chain's scaled banded matrix (`numerics.chain_solutions.solve`)."""
     wing = factory.wing
     n, nd, layout = op.A0.shape[-1], op.n_disp, op.layout
     node_rows = factory.static_rows(theory)

@@ -9,7 +9,6 @@ and to each other on chains of every kind of piece.
 import mpmath as mp
 import numpy as np
 import pytest
-from scipy.linalg import expm
 
 import aeroflut
 from aeroflut.numerics import determinant
@@ -17,20 +16,12 @@ from aeroflut.numerics import piecewise as pw
 from aeroflut.numerics.determinant import log_det, secant_det
 from aeroflut.numerics.roots import count_zeros
 from aeroflut.solvers.flutter import FlutterProblem
-from tests.helpers import CONFIGS
+from tests.helpers import CONFIGS, clamped_layout, random_chain
 
 
 def _ratio(l1, l2):
     """|f1/f2 - 1| for log values (the same up to 2 pi i)."""
     return np.abs(np.exp(np.asarray(l1) - np.asarray(l2)) - 1)
-
-
-def _clamped(n: int, kinds) -> pw.Layout:
-    kinds = np.asarray(kinds)
-    finite = np.where(kinds == pw.POINT, 0.0, 1.0)
-    ends = np.concatenate([[0.0], np.cumsum(finite) / finite.sum()])
-    return pw.Layout(kinds=kinds, ends=ends, root=np.eye(n)[:, n // 2:],
-                     tip=np.arange(n // 2, n))
 
 
 def _flutter_operators(*overrides, k=0.4):
@@ -51,28 +42,11 @@ def test_identical_pieces_equal_the_uniform_cantilever(overrides, m):
     """m pieces of A/m: the same transfer, so the same determinant on both paths, stiff
     operators (warping boundary layer, Phi ~ e^300) and many pieces included."""
     A, nd = _flutter_operators(*overrides)
-    layout = _clamped(2 * nd, [pw.CONSTANT] * m)
+    layout = clamped_layout(2 * nd, [pw.CONSTANT] * m)
     chain = np.repeat(A[:, None] / m, m, axis=1)
     ref = log_det(A, nd)
     assert np.all(_ratio(pw.log_det(chain, layout), ref) < 1e-9)
     assert np.all(_ratio(pw.log_det_direct(chain, layout), ref) < 1e-9)
-
-
-def _random_chain(seed: int, n: int = 6, scale: float = 0.7, stiff: float = 0.0):
-    rng = np.random.default_rng(seed)
-    kinds = np.array([pw.CONSTANT, pw.POINT, pw.MAGNUS, pw.MAGNUS, pw.CONSTANT, pw.POINT])
-    layout = _clamped(n, kinds)
-    layout = pw.Layout(kinds=layout.kinds, ends=layout.ends,
-                       root=np.linalg.qr(rng.standard_normal((n, n // 2)))[0], tip=layout.tip)
-    A = scale * (rng.standard_normal((3, layout.n_nodes, n, n))
-                 + 1j * rng.standard_normal((3, layout.n_nodes, n, n)))
-    for j in np.flatnonzero(kinds == pw.POINT):  # a concentrated mass: nilpotent
-        i = layout.first_node[j]
-        A[:, i] = 0.0
-        A[:, i, n // 2:, : n // 2] = rng.standard_normal((n // 2, n // 2))
-    if stiff:  # a boundary layer in the first piece: e^(+-stiff)
-        A[:, 0] += np.diag(stiff * np.repeat([1.0, -1.0], n // 2))
-    return A, layout
 
 
 def _oracle(A: np.ndarray, layout: pw.Layout) -> complex:
@@ -90,7 +64,7 @@ def _oracle(A: np.ndarray, layout: pw.Layout) -> complex:
 def test_paths_agree_on_chains_of_every_kind(seed):
     """CONSTANT, POINT and MAGNUS pieces, a general root basis: the compiled product, the
     Python product and the scaled banded matrix give the same analytic log det."""
-    A, layout = _random_chain(seed)
+    A, layout = random_chain(seed)
     direct = pw.log_det_direct(A, layout)
     assert np.all(_ratio(pw.log_det(A, layout), direct) < 1e-11)
     assert np.all(_ratio(pw._chain_numpy(A, layout)[0], direct) < 1e-11)
@@ -102,7 +76,7 @@ def test_paths_agree_on_chains_of_every_kind(seed):
 def test_stiff_chain_against_a_50_digit_oracle():
     """A piece with e^(+-60) modes: the direct product loses every digit (it is refused,
     growth > GROWTH_MAX), the scaled matrix gives the analytic value."""
-    A, layout = _random_chain(3, stiff=60.0)
+    A, layout = random_chain(3, stiff=60.0)
     L = pw.log_det_direct(A, layout)  # falls back to the scaled basis
     assert _ratio(L[0], _oracle(A[0], layout)) < 1e-9
     assert _ratio(pw.log_det(A, layout)[0], _oracle(A[0], layout)) < 1e-9
@@ -111,8 +85,8 @@ def test_stiff_chain_against_a_50_digit_oracle():
 def test_the_analytic_factor_keeps_the_argument_principle():
     """The zero count of det D(p) around an interval is the same whichever path evaluates
     it: the scaled value is the analytic function itself, not a rescaled one."""
-    A0, layout = _random_chain(4)
-    A1 = _random_chain(5)[0][0]
+    A0, layout = random_chain(4)
+    A1 = random_chain(5)[0][0]
 
     def f_direct(p):
         return pw.log_det_direct(A0[0] + np.asarray(p)[:, None, None, None] * A1, layout)
@@ -127,8 +101,8 @@ def test_the_analytic_factor_keeps_the_argument_principle():
 @pytest.mark.parametrize("compiled", [True, False])
 def test_secant_on_chains(monkeypatch, compiled):
     """The compiled secant on a chain finds roots of the same det D as the Python one."""
-    A0, layout = _random_chain(6)
-    A1 = _random_chain(7)[0][0]
+    A0, layout = random_chain(6)
+    A1 = random_chain(7)[0][0]
     if not compiled:
         monkeypatch.setattr(determinant, "secant_expm", None)
     guess = np.array([0.3 + 0.2j, -0.5 + 0.1j])
@@ -140,26 +114,6 @@ def test_secant_on_chains(monkeypatch, compiled):
     assert np.all(L.real < Lnear.real - 10)  # a root: |D| far below its neighbourhood
 
 
-def test_null_solution_and_solve_satisfy_the_chain():
-    """The null vector at a root and a forced solution: root states in the root basis,
-    the tip rows as asked, and each piece's transfer between its ends."""
-    A, layout = _random_chain(8)
-    A = A[0]
-    Om = pw.exponents(A, layout)
-    ends = layout.ends
-    Y, _ = pw.solve(A, layout, np.array([1.0, -2.0, 0.5]), ends)
-    R = layout.root
-    assert np.allclose(Y[:, 0], R @ np.linalg.lstsq(R, Y[:, 0], rcond=None)[0], atol=1e-12)
-    # march the root state through every piece: it meets Y at every piece end
-    y = Y[:, 0]
-    for j in range(len(layout.kinds)):
-        y = expm(Om[j]) @ y
-        if layout.kinds[j] != pw.POINT and j + 1 < len(layout.kinds) \
-                and layout.kinds[j + 1] != pw.POINT:
-            assert np.allclose(Y[:, j + 1], y, rtol=1e-10, atol=1e-12)
-    assert np.allclose(y[layout.tip], [1.0, -2.0, 0.5], atol=1e-11)
-
-
 def test_magnus_steps_converge_at_sixth_order():
     """Y' = A(t) Y with A(t) = A0 + t A1 + t^2 A2 on [0, 1] in N MAGNUS steps: the error
     of the transfer falls as N^-6 (against 256 steps)."""
@@ -169,7 +123,7 @@ def test_magnus_steps_converge_at_sixth_order():
     def transfer(N):
         t = (np.arange(N)[:, None] + pw.MAGNUS_NODES[None, :]) / N
         A = (B[0] + t[..., None, None] * B[1] + t[..., None, None] ** 2 * B[2]) / N
-        layout = _clamped(4, [pw.MAGNUS] * N)
+        layout = clamped_layout(4, [pw.MAGNUS] * N)
         return pw.transfer(A.reshape(-1, 4, 4), layout)
 
     ref = transfer(256)
@@ -184,7 +138,7 @@ def test_polynomial_exponents_equal_the_node_matrices(seed):
     product of the assembled node matrices to rounding (1e-11: random pieces whose
     product grows to ~1e5), at real and complex p, for complex and real operators; a real
     chain without MAGNUS steps (the stepped wings in vacuo and static) to the bit."""
-    A, layout = _random_chain(seed)
+    A, layout = random_chain(seed)
     A0, A1 = A[0], A[1] / 3
     p = np.array([0.0, 0.4, -1.3 + 0.2j, 2.0 - 1.0j])
 
@@ -208,7 +162,7 @@ def test_polynomial_exponents_equal_the_node_matrices(seed):
 def test_polynomial_hands_growth_to_the_scaled_basis():
     """Where the product grows beyond GROWTH_MAX (e^(+-60) modes), `Polynomial` returns
     the scaled basis's value, as `log_det_direct` does."""
-    A, layout = _random_chain(3, stiff=60.0)
+    A, layout = random_chain(3, stiff=60.0)
     L = pw.Polynomial(A[0], 0 * A[1], layout).log_det(np.array([1.0 + 0j]))
     assert _ratio(L[0], _oracle(A[0], layout)) < 1e-9
 
@@ -216,7 +170,7 @@ def test_polynomial_hands_growth_to_the_scaled_basis():
 def test_secant_on_polynomial_exponents_equals_the_node_matrices(monkeypatch):
     """The compiled in-vacuo secant (``squared``) on the polynomial exponents of a real
     chain converges to the roots of the node matrices' secant, within its tolerance."""
-    A, layout = _random_chain(8)
+    A, layout = random_chain(8)
     A0, A1 = A[0].real.copy(), A[1].real.copy() / 3
     guess = np.array([0.8, 1.3, 2.1])
     got, conv = secant_det(A0, A1, guess, guess * (1 + 1e-6), 3, rtol=1e-12,

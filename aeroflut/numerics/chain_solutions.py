@@ -1,0 +1,192 @@
+"""The solutions of a chain along the span (`numerics.piecewise`): the nontrivial ones at
+roots of det D (mode shapes, `null_solutions`) and the one with given tip rows (`solve`).
+
+Two paths, as for the determinant:
+
+* **direct**, where the chain's transfer grows little (every factor ``expm(Omega_j)`` and
+  every partial product ``expm(Omega_j) ... expm(Omega_1) R`` has entries of at most
+  `SHAPES_GROWTH_MAX`): the root coefficients P are the null vector of the tip rows
+  ``D = Y(1)[tip]`` (its smallest right singular vector), and the state at the inboard
+  end of every piece is the partial product times P; inside a piece the state is
+  ``expm(s Omega) Y(start)`` (CONSTANT) or a partial Magnus step marched from its
+  inboard end (MAGNUS, `_march`). No eigen-decomposition: one ``expm`` per piece and per
+  point.
+* **scaled** elsewhere (a stiff chain: warping restraint, stiff shear): the null vector of
+  the scaled basis's banded matrix G (`piecewise.scaled_systems`), evaluated in each
+  piece's own basis (`_evaluated`).
+
+The two give the same solution to the digits the direct product keeps (at most
+``log10 SHAPES_GROWTH_MAX`` lost: about 1e-11 relative on the bench's stepped and tapered
+wings, tested).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .piecewise import (
+    MAGNUS,
+    MAGNUS_NODES,
+    Layout,
+    expm_stack,
+    exponents,
+    magnus6,
+    scaled_systems,
+)
+
+#: a MAGNUS piece is evaluated inside by a partial step marched from its inboard end when
+#: no eigenvalue of its exponent has a real part above this (growth e^7 ~ 1e3 at most)
+MARCH_MAX = 7.0
+#: the largest entry of a chain's factors and partial products (its root columns of unit
+#: norm) for which its solutions are formed directly: the digits it can lose, 6, leave a
+#: mode shape to ~1e-10, far below what a modal basis needs (its crossings are solved on
+#: the exact determinant) [-]
+SHAPES_GROWTH_MAX = 1e6
+
+
+def null_solutions(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray:
+    """The nontrivial solutions Y (m, n, len(eta)) at roots of det D, for a stack of chains
+    A (m, n_nodes, n, n), evaluated at every eta (each up to a factor): directly where the
+    chains' transfers grow little, else on the scaled basis (module docstring)."""
+    A = np.asarray(A)
+    eta = np.asarray(eta, dtype=float)
+    Y = _direct_null(A, layout, eta)
+    if Y is not None:
+        return Y
+    systems = scaled_systems(A, layout)
+    return np.array(_evaluated(systems, [s.null_vector() for s in systems], eta))
+
+
+def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray | None:
+    """`null_solutions` from the products of the pieces' ``expm`` (module docstring), or
+    None where some factor or partial product of a chain exceeds SHAPES_GROWTH_MAX."""
+    m, n = A.shape[0], A.shape[-1]
+    Om = exponents(A, layout)
+    Phi = expm_stack(Om.reshape(-1, n, n)).reshape(Om.shape)
+    if not np.abs(Phi).max() <= SHAPES_GROWTH_MAX:  # nan too
+        return None
+    X = np.broadcast_to(layout.root, (m, *layout.root.shape)).astype(Phi.dtype)
+    inboard = np.empty((m, Om.shape[1], *X.shape[1:]), dtype=Phi.dtype)
+    for j in range(Om.shape[1]):
+        inboard[:, j] = X
+        X = Phi[:, j] @ X
+        if not np.abs(X).max() <= SHAPES_GROWTH_MAX:
+            return None
+    P = np.linalg.svd(X[:, layout.tip, :])[2][..., -1, :].conj()  # (m, r)
+    y0 = (inboard @ P[:, None, :, None])[..., 0]  # (m, pieces, n) at each inboard end
+    finite = layout.finite
+    starts, stops = layout.ends[finite], layout.ends[finite + 1]
+    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)
+    s = (eta - starts[which]) / (stops[which] - starts[which])
+    piece = finite[which]
+    Y = np.empty((m, n, len(eta)), dtype=complex)
+    magnus = layout.kinds[piece] == MAGNUS
+    at = np.flatnonzero(magnus)
+    if at.size:
+        nodes = A[:, layout.first_node[piece[at]][:, None] + np.arange(3)]
+        ys = _march(nodes.reshape(-1, 3, n, n), y0[:, piece[at]].reshape(-1, n),
+                    np.tile(s[at], m))
+        Y[:, :, at] = ys.reshape(m, at.size, n).transpose(0, 2, 1)
+    at = np.flatnonzero(~magnus)
+    if at.size:
+        E = expm_stack((s[at][None, :, None, None] * Om[:, piece[at]]).reshape(-1, n, n))
+        ys = E.reshape(m, at.size, n, n) @ y0[:, piece[at], :, None]
+        Y[:, :, at] = ys[..., 0].transpose(0, 2, 1)
+    return Y
+
+
+def solve(A: np.ndarray, layout: Layout, rhs: np.ndarray, eta: np.ndarray):
+    """The solution of one chain A (n_nodes, n, n) with ``Y(1)[tip] = rhs`` (r,), evaluated
+    at eta: (Y (n, len(eta)), 1-norm condition number estimate of G)."""
+    (system,) = scaled_systems(np.asarray(A)[None], layout)
+    b = np.zeros(system.ab.shape[1], dtype=complex)
+    b[system.n * system.M:] = rhs
+    x = system.solve(b)
+    G = _dense(system)
+    cond = float(np.linalg.cond(G, 1)) if system.info == 0 else np.inf
+    return _evaluated([system], [x], np.asarray(eta, dtype=float))[0], cond
+
+
+def _dense(system) -> np.ndarray:
+    size = system.ab.shape[1]
+    G = np.zeros((size, size), dtype=complex)
+    i, j = np.indices((size, size))
+    band = (i - j <= system.kl) & (j - i <= system.ku)
+    G[band] = system.ab[system.kl + system.ku + i[band] - j[band], j[band]]
+    return G
+
+
+def _evaluated(systems: list, xs: list[np.ndarray], eta: np.ndarray) -> list:
+    """The solutions of scaled-basis systems of one layout (`piecewise.scaled_systems`),
+    each at its solution x of G: Y (n, len(eta)) each.
+
+    A MAGNUS step whose exponent grows by at most MARCH_MAX is marched from its inboard
+    end (`_march`, the steps of all systems in one call); every other piece is its scaled
+    basis (`_Basis.at`), the pieces of all systems with as many points together (each
+    product the same as alone)."""
+    first = systems[0]
+    layout, n, r, M = first.layout, first.n, first.r, first.M
+    starts, stops = layout.ends[first.finite], layout.ends[first.finite + 1]
+    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, M - 1)
+    s = (eta - starts[which]) / (stops[which] - starts[which])
+    C = np.stack([x[r:].reshape(M, n) for x in xs])  # the coefficients c_k of every piece
+    Y = np.empty((len(systems), n, len(eta)), dtype=complex)
+    magnus = layout.kinds[first.finite] == MAGNUS
+    marched = np.array([magnus & (system.basis.growth() <= MARCH_MAX) for system in systems])
+    schur = np.zeros_like(marched)
+    for q, system in enumerate(systems):
+        schur[q, list(system.basis.schur)] = True
+    w = np.stack([system.basis.w for system in systems])
+    V = np.stack([system.basis.V for system in systems])
+    order = np.argsort(which, kind="stable")  # piece by piece, in the order of eta
+    pieces, start, counts = np.unique(which[order], return_index=True, return_counts=True)
+    for p in np.unique(counts):
+        ks = pieces[counts == p]
+        at = order[start[counts == p][:, None] + np.arange(p)]  # (K, p) points of each
+        q, i = np.nonzero(~marched[:, ks] & ~schur[:, ks])  # the pieces (q, ks[i])
+        k = ks[i]
+        wk = w[q, k]
+        ref = np.where(wk.real > 0, 1.0, 0.0)
+        E = C[q, k][:, :, None] * np.exp(wk[:, :, None] * (s[at[i]][:, None, :]
+                                                           - ref[:, :, None]))
+        Y[q[:, None], :, at[i]] = np.swapaxes(V[q, k] @ E, 1, 2)  # (K, p, n)
+    for q, system in enumerate(systems):
+        for k in system.basis.schur:
+            if not marched[q, k]:
+                at = np.flatnonzero(which == k)
+                Y[q][:, at] = system.basis.at(k, C[q, k], s[at])
+    jobs = []  # (system, points, node matrices, inboard states) of the marched steps
+    for q, system in enumerate(systems):
+        at = order[marched[q, which[order]]]
+        if at.size:
+            ks = which[at]
+            steps, where = np.unique(ks, return_inverse=True)
+            nodes = system.A[layout.first_node[first.finite[ks]][:, None] + np.arange(3)]
+            y0 = (system.basis.inboard[steps] @ C[q, steps][:, :, None])[:, :, 0]
+            jobs.append((q, at, nodes, y0[where.ravel()]))
+    if jobs:
+        marched_y = _march(np.concatenate([job[2] for job in jobs]),
+                           np.concatenate([job[3] for job in jobs]),
+                           np.concatenate([s[job[1]] for job in jobs]))
+        done = 0
+        for q, at, _, _ in jobs:
+            Y[q][:, at] = marched_y[done:done + len(at)].T
+            done += len(at)
+    return list(Y)
+
+
+def _march(nodes: np.ndarray, y0: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Y (m, n) at the fractions s (m,) of MAGNUS steps, each from its node matrices
+    (m, 3, n, n) and inboard state y0 (m, n): the Magnus step over [0, s], with A at its
+    Gauss nodes from the quadratic through the step's three (all points at once)."""
+    c = MAGNUS_NODES
+    x = s[:, None] * c[None, :]  # (m, 3) the sub-steps' nodes, as fractions of the step
+    # Lagrange weights L[m, g, a] of the step's node a at the sub-node g
+    L = np.ones((len(s), 3, 3))
+    for a in range(3):
+        for b in range(3):
+            if b != a:
+                L[:, :, a] *= (x - c[b]) / (c[a] - c[b])
+    sub = s[:, None, None, None] * np.einsum("mga,maij->mgij", L, nodes)
+    Om = magnus6(sub[:, 0], sub[:, 1], sub[:, 2])
+    return np.einsum("mij,mj->mi", expm_stack(Om), y0)

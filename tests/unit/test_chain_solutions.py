@@ -1,0 +1,100 @@
+"""The solutions of a chain along the span (aeroflut.numerics.chain_solutions) against
+independent ones: the uniform cantilever's mode shapes for a chain of identical pieces,
+the scaled basis's solutions for the direct path on span-varying wings, and the chain's
+own transfer for a forced solution."""
+
+import numpy as np
+import pytest
+from scipy.linalg import expm
+
+import aeroflut
+from aeroflut.numerics import chain_solutions, determinant
+from aeroflut.numerics import piecewise as pw
+from aeroflut.solvers.modes import modal_operator
+from tests.helpers import CONFIGS, clamped_layout, random_chain
+
+
+def _shape_error(Y: np.ndarray, ref: np.ndarray) -> float:
+    """The largest relative difference of solutions (m, n, k) each defined up to a
+    factor (the best factor of each taken out)."""
+    err = 0.0
+    for y, r in zip(Y, ref, strict=True):
+        f = np.vdot(y.ravel(), r.ravel()) / np.vdot(y.ravel(), y.ravel())
+        err = max(err, np.abs(r - f * y).max() / np.abs(r).max())
+    return err
+
+
+def _in_vacuo(config: str, *overrides: str, modes: int = 4):
+    """(operator in vacuo, its matrices at the first natural frequencies) of a config."""
+    wing = aeroflut.load_config(CONFIGS / config, list(overrides)).wing
+    omega = np.asarray(aeroflut.natural_frequencies(wing, modes).frequencies)
+    op = modal_operator(wing)
+    return op, op.matrix(omega**2)
+
+
+@pytest.mark.parametrize("overrides, direct", [
+    ((), True),
+    (("structure.warping=restrained",), True),  # the transfer grows to 3e4
+    (("structure.warping=restrained", "structure.beam.EGamma=1e-2"), False),  # e^300
+])
+@pytest.mark.parametrize("m", [1, 5])
+def test_identical_pieces_give_the_cantilever_mode_shapes(overrides, direct, m):
+    """m pieces of A/m at the natural frequencies of the uniform Goland wing: the mode
+    shapes of the uniform cantilever (`determinant.null_solutions`, its own eigenbasis),
+    directly where the transfer grows little, on the scaled basis where it is stiff."""
+    op, A = _in_vacuo("goland.yaml", *overrides)
+    nd = op.n_disp
+    eta = np.linspace(0.0, 1.0, 13)
+    ref = determinant.null_solutions(A, nd, eta, stiff=op.stiff)
+    layout = clamped_layout(2 * nd, [pw.CONSTANT] * m)
+    chain = np.repeat(A[:, None] / m, m, axis=1)
+    assert (chain_solutions._direct_null(chain, layout, eta) is not None) == direct
+    assert _shape_error(chain_solutions.null_solutions(chain, layout, eta), ref) < 1e-8
+
+
+@pytest.mark.parametrize("config", ["goland_stepped_store.yaml", "goland_tapered.yaml"])
+def test_direct_mode_shapes_equal_the_scaled_basis(config):
+    """On the bench's span-varying wings (ten segments and a tip store: CONSTANT and
+    POINT pieces; a linear taper: MAGNUS steps) the direct path is taken and gives the
+    scaled basis's mode shapes of six modes at the pieces' ends and inside them."""
+    op, A = _in_vacuo(config, modes=6)
+    eta = np.linspace(0.0, 1.0, 37)
+    Y = chain_solutions._direct_null(A, op.layout, eta)
+    assert Y is not None
+    systems = pw.scaled_systems(A, op.layout)
+    ref = np.array(chain_solutions._evaluated(systems, [s.null_vector() for s in systems],
+                                              eta))
+    assert _shape_error(Y, ref) < 1e-9
+
+
+def test_a_growing_chain_takes_the_scaled_basis():
+    """A chain whose transfer grows beyond SHAPES_GROWTH_MAX (a boundary layer e^20) has
+    no direct solution: `null_solutions` gives the scaled basis's."""
+    A, layout = random_chain(3, stiff=20.0)
+    eta = np.linspace(0.0, 1.0, 9)
+    assert chain_solutions._direct_null(A, layout, eta) is None
+    systems = pw.scaled_systems(A, layout)
+    ref = chain_solutions._evaluated(systems, [s.null_vector() for s in systems], eta)
+    assert np.array_equal(chain_solutions.null_solutions(A, layout, eta), np.array(ref))
+
+
+def test_null_solution_and_solve_satisfy_the_chain():
+    """The null vector at a root and a forced solution: root states in the root basis,
+    the tip rows as asked, and each piece's transfer between its ends."""
+    A, layout = random_chain(8)
+    A = A[0]
+    Om = pw.exponents(A, layout)
+    ends = layout.ends
+    Y, _ = chain_solutions.solve(A, layout, np.array([1.0, -2.0, 0.5]), ends)
+    R = layout.root
+    assert np.allclose(Y[:, 0], R @ np.linalg.lstsq(R, Y[:, 0], rcond=None)[0], atol=1e-12)
+    # march the root state through every piece: it meets Y at every piece end
+    y = Y[:, 0]
+    for j in range(len(layout.kinds)):
+        y = expm(Om[j]) @ y
+        if layout.kinds[j] != pw.POINT and j + 1 < len(layout.kinds) \
+                and layout.kinds[j + 1] != pw.POINT:
+            assert np.allclose(Y[:, j + 1], y, rtol=1e-10, atol=1e-12)
+    assert np.allclose(y[layout.tip], [1.0, -2.0, 0.5], atol=1e-11)
+
+
