@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from ..caches import OPERATOR_FACTORY, SECTION_FACTORY
-from ..numerics.piecewise import MAGNUS, MAGNUS_NODES, POINT
+from ..numerics.piecewise import POINT, along_span
 from ..numerics.stiff import is_stiff
 from .wing import Wing
 
@@ -302,42 +302,11 @@ def _chain_change(a: Operator, b: Operator) -> float:
     if np.count_nonzero(pa) != np.count_nonzero(pb) or not np.array_equal(
             la.ends[:-1][pa], lb.ends[:-1][pb]):
         return np.inf
-    eta = np.union1d(_node_positions(la), _node_positions(lb))
+    eta = np.union1d(la.node_positions(), lb.node_positions())
     change = 0.0
     for pair in ((a.A0, b.A0), (a.A1, b.A1)):
-        xa, xb = (np.concatenate([_along_span(A, op.layout, eta),
+        xa, xb = (np.concatenate([along_span(A, op.layout, eta),
                                   A[op.layout.first_node[op.layout.kinds == POINT]]])
                   for A, op in zip(pair, (a, b), strict=True))
         change = max(change, np.linalg.norm(xb - xa) / np.linalg.norm(xa))
     return float(change)
-
-
-def _node_positions(layout) -> np.ndarray:
-    """The eta of a chain's finite nodes: a uniform piece's middle, a Magnus step's
-    Gauss nodes."""
-    out = []
-    for j in layout.finite:
-        e0, e1 = layout.ends[j], layout.ends[j + 1]
-        at = MAGNUS_NODES if layout.kinds[j] == MAGNUS else np.array([0.5])
-        out += list(e0 + (e1 - e0) * at)
-    return np.array(out)
-
-
-def _along_span(A: np.ndarray, layout, eta: np.ndarray) -> np.ndarray:
-    """The operator (len(eta), n, n) of a chain of node matrices A (a piece's times its
-    length) at the points eta of its finite pieces (`_chain_change`)."""
-    finite = layout.finite
-    starts = layout.ends[finite]
-    k = finite[np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)]
-    out = np.empty((len(eta), *A.shape[1:]))
-    for i, (j, x) in enumerate(zip(k, eta, strict=True)):
-        e0, h = layout.ends[j], layout.ends[j + 1] - layout.ends[j]
-        first = layout.first_node[j]
-        if layout.kinds[j] != MAGNUS:
-            out[i] = A[first] / h
-            continue
-        s, c = (x - e0) / h, MAGNUS_NODES  # Lagrange weights through the Gauss nodes
-        w = [np.prod([(s - c[m]) / (c[q] - c[m]) for m in range(3) if m != q])
-             for q in range(3)]
-        out[i] = np.tensordot(w, A[first:first + 3], axes=1) / h
-    return out

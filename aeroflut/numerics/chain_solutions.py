@@ -31,6 +31,7 @@ from .piecewise import (
     expm_stack,
     exponents,
     magnus6,
+    magnus_interpolation,
     scaled_systems,
 )
 
@@ -179,14 +180,8 @@ def _march(nodes: np.ndarray, y0: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Y (m, n) at the fractions s (m,) of MAGNUS steps, each from its node matrices
     (m, 3, n, n) and inboard state y0 (m, n): the Magnus step over [0, s], with A at its
     Gauss nodes from the quadratic through the step's three (all points at once)."""
-    c = MAGNUS_NODES
-    x = s[:, None] * c[None, :]  # (m, 3) the sub-steps' nodes, as fractions of the step
-    # Lagrange weights L[m, g, a] of the step's node a at the sub-node g
-    L = np.ones((len(s), 3, 3))
-    for a in range(3):
-        for b in range(3):
-            if b != a:
-                L[:, :, a] *= (x - c[b]) / (c[a] - c[b])
+    # the weights L[m, g, a] of the step's node a at the sub-step's Gauss node g
+    L = magnus_interpolation(s[:, None] * MAGNUS_NODES[None, :])
     sub = s[:, None, None, None] * np.einsum("mga,maij->mgij", L, nodes)
     Om = magnus6(sub[:, 0], sub[:, 1], sub[:, 2])
     return np.einsum("mij,mj->mi", expm_stack(Om), y0)

@@ -63,7 +63,8 @@ from .kernels import (
 )
 
 __all__ = ["CONSTANT", "MAGNUS", "MAGNUS_NODES", "MAGNUS_WEIGHTS", "POINT", "Layout",
-           "Polynomial", "exponents", "log_det", "log_det_direct", "magnus6",
+           "Polynomial", "along_span", "exponents", "log_det", "log_det_direct", "magnus6",
+           "magnus_interpolation",
            "scaled_systems", "transfer"]
 
 #: the Gauss-Legendre nodes of a MAGNUS step, as fractions of the step, and their weights
@@ -122,6 +123,16 @@ class Layout:
         n, r = self.root.shape
         return _band(n, r, len(self.finite), len(self.tip))
 
+    def node_positions(self) -> np.ndarray:
+        """The eta of the finite nodes: a CONSTANT piece's middle, a MAGNUS step's Gauss
+        nodes."""
+        out = []
+        for j in self.finite:
+            e0, e1 = self.ends[j], self.ends[j + 1]
+            at = MAGNUS_NODES if self.kinds[j] == MAGNUS else np.array([0.5])
+            out += list(e0 + (e1 - e0) * at)
+        return np.array(out)
+
     def key(self) -> bytes:
         """The layout as bytes (a cache key)."""
         return b"".join(a.tobytes() for a in (self.kinds, self.ends, self.root, self.tip))
@@ -149,6 +160,39 @@ def _band(n: int, r: int, M: int, n_tip: int) -> tuple[np.ndarray, np.ndarray]:
     out = np.concatenate(rows), np.concatenate(cols)
     for x in out:
         x.setflags(write=False)
+    return out
+
+
+def magnus_interpolation(s: np.ndarray) -> np.ndarray:
+    """Weights L (..., 3) of a MAGNUS step's three node matrices in the quadratic through
+    its Gauss nodes, at the fractions s (...) of the step: ``A(s) = sum_a L[..., a] A_a``
+    (Lagrange's basis on `MAGNUS_NODES`)."""
+    s = np.asarray(s, dtype=float)
+    c = MAGNUS_NODES
+    L = np.ones((*s.shape, 3))
+    for a in range(3):
+        for b in range(3):
+            if b != a:
+                L[..., a] *= (s - c[b]) / (c[a] - c[b])
+    return L
+
+
+def along_span(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray:
+    """The operator (len(eta), n, n) of a chain of node matrices A (n_nodes, n, n), each a
+    piece's operator times its length, at the points eta of its finite pieces: constant
+    on a CONSTANT piece, the quadratic through the Gauss nodes on a MAGNUS step."""
+    eta = np.asarray(eta, dtype=float)
+    finite = layout.finite
+    j = finite[np.clip(np.searchsorted(layout.ends[finite], eta, side="right") - 1, 0,
+                       len(finite) - 1)]
+    e0, h = layout.ends[j], layout.ends[j + 1] - layout.ends[j]
+    first = layout.first_node[j]
+    out = A[first] / h[:, None, None]
+    magnus = layout.kinds[j] == MAGNUS
+    if magnus.any():
+        L = magnus_interpolation((eta[magnus] - e0[magnus]) / h[magnus])
+        nodes = A[first[magnus][:, None] + np.arange(3)]
+        out[magnus] = np.einsum("ma,maij->mij", L, nodes) / h[magnus][:, None, None]
     return out
 
 

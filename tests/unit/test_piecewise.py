@@ -205,3 +205,25 @@ def test_span_factory_rows_formed_once_equal_the_nodes_own(config):
     sections = [n.section for n in factory.nodes if not isinstance(n.section, Store)]
     assert np.array_equal(factory._strips, np.array([strip_data(s) for s in sections]).T,
                           equal_nan=True)
+
+
+def test_along_span_interpolates_the_node_matrices():
+    """At a MAGNUS step's Gauss nodes the operator is its node matrices, on a CONSTANT
+    piece its one node matrix (each over its length); the interpolation reproduces a
+    quadratic and sums to one."""
+    A, layout = random_chain(5)
+    A = A[0]
+    nodes = layout.node_positions()
+    op = pw.along_span(A, layout, nodes)
+    finite = layout.first_node[layout.finite]
+    expected = []
+    for j, first in zip(layout.finite, finite, strict=True):
+        h = layout.ends[j + 1] - layout.ends[j]
+        count = 3 if layout.kinds[j] == pw.MAGNUS else 1
+        expected += [A[first + i] / h for i in range(count)]
+    assert np.allclose(op, np.array(expected), rtol=1e-13, atol=1e-14)
+    s = np.linspace(-0.5, 1.5, 9)
+    L = pw.magnus_interpolation(s)
+    assert np.allclose(L.sum(axis=-1), 1.0, atol=1e-13)
+    assert np.allclose(L @ (pw.MAGNUS_NODES**2 - 3 * pw.MAGNUS_NODES), s**2 - 3 * s,
+                       atol=1e-12)
