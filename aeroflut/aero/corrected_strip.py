@@ -74,6 +74,13 @@ class CorrectedStripTheory(StripTheory):
     pieces: int = DEFAULT_PIECES
 
     name: ClassVar[str] = "corrected-strip"
+    title: ClassVar[str] = "corrected strip"
+    on_lattice: ClassVar[bool] = True
+    #: its integer options: (default, most) [-]
+    counts: ClassVar[dict[str, tuple[int, int]]] = {
+        "panels_chordwise": (DEFAULT_PANELS_CHORDWISE, MAX_PANELS),
+        "panels_spanwise": (DEFAULT_PANELS_SPANWISE, MAX_PANELS),
+        "pieces": (DEFAULT_PIECES, MAX_PIECES)}
     options: ClassVar[tuple[str, ...]] = ("mach", "panels_chordwise", "panels_spanwise",
                                           "pieces")
     refused: ClassVar[dict[str, str]] = {

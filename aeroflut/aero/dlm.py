@@ -240,7 +240,13 @@ class DoubletLatticeTheory:
     reduced_frequencies: tuple[float, ...] = DEFAULT_REDUCED_FREQUENCIES
 
     name: ClassVar[str] = "dlm"
+    title: ClassVar[str] = "doublet-lattice"
     local: ClassVar[bool] = False
+    on_lattice: ClassVar[bool] = True
+    #: its integer options: (default, most) [-]
+    counts: ClassVar[dict[str, tuple[int, int]]] = {
+        "panels_chordwise": (DEFAULT_PANELS_CHORDWISE, MAX_PANELS),
+        "panels_spanwise": (DEFAULT_PANELS_SPANWISE, MAX_PANELS)}
     #: the kernel has the Mach number in it: no correction of a lift-curve slope
     compressibility: ClassVar[str] = "none"
     #: the ``aero`` keys this theory takes (besides ``theory``)

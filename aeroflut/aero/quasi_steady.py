@@ -20,6 +20,7 @@ class QuasiSteadyTheory(StripTheory):
     """`StripTheory` with the lift deficiency C(k) = 1 (module docstring)."""
 
     name: ClassVar[str] = "quasi-steady"
+    title: ClassVar[str] = "quasi-steady"
 
     @staticmethod
     def lift_deficiency(k):

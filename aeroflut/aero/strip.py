@@ -43,7 +43,9 @@ class StripTheory:
     mach: float = 0.0
 
     name: ClassVar[str] = "strip"
+    title: ClassVar[str] = "strip"
     local: ClassVar[bool] = True
+    on_lattice: ClassVar[bool] = False
     #: the ``aero`` keys this theory takes (besides ``theory``), and why another theory's
     #: keys are not its own (none said: the config names the theories that take them)
     options: ClassVar[tuple[str, ...]] = ("lift_slope", "aerodynamic_center",

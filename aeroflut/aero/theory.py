@@ -58,9 +58,6 @@ THEORIES: dict[str, tuple[str, str]] = {
     # strips with the c_l_alpha and a_c of the steady vortex lattice
     "corrected-strip": ("aeroflut.aero.corrected_strip", "CorrectedStripTheory"),
 }
-#: the theories' names in words, for headings and titles
-THEORY_NAMES = {"strip": "strip", "quasi-steady": "quasi-steady", "dlm": "doublet-lattice",
-                "corrected-strip": "corrected strip"}
 #: the theory of a config without ``aero.theory``
 DEFAULT_THEORY = "strip"
 #: the commands that take a theory that is not local along the span (they need only the
@@ -73,8 +70,11 @@ NONLOCAL_COMMANDS = ("the modal solvers on the exact modes do: aeroflut flutter 
 class AerodynamicTheory(Protocol):
     """What a solver may ask of an aerodynamic theory (module docstring).
 
-    name : its ``aero.theory`` key;  local : True when the load at a station depends on
-    the motion there alone (strip theories), so that the exact solvers can take it;
+    name : its ``aero.theory`` key;  title : the name in words (headings, figure titles);
+    local : True when the load at a station depends on the motion there alone (strip
+    theories), so that the exact solvers can take it; on_lattice : True when its loads come
+    from lattice boxes (``mesh``, e.g. ``12 x 48``): it takes ``aero.mach`` (matched, or
+    a fixed M) and the integer options ``counts`` ({key: (default, most)});
     compressibility : its correction of the lift-curve slope (`model.aero.COMPRESSIBILITY`:
     "none" or "prandtl-glauert", which makes the critical speeds matched points);
     mach : the free-stream Mach number [-] its loads are evaluated at (`at_mach`);
@@ -85,7 +85,9 @@ class AerodynamicTheory(Protocol):
     """
 
     name: ClassVar[str]
+    title: ClassVar[str]
     local: ClassVar[bool]
+    on_lattice: ClassVar[bool]
     options: ClassVar[tuple[str, ...]]
     refused: ClassVar[dict[str, str]]
     match_tol: ClassVar[float]

@@ -262,9 +262,8 @@ def _aero(d: dict) -> AerodynamicTheory:
             raise ConfigError(f"{p}.{key}", d[key], f"an option of aero.theory "
                               f"{', '.join(taking(key))}, not of {cls.name}"
                               + (f": {why}" if why else ""))
-    build = {"dlm": _doublet_lattice, "corrected-strip": _corrected_strip}.get(cls.name)
-    if build is not None:
-        return build(d)
+    if cls.on_lattice:
+        return cls(**_lattice_options(d, cls.counts))
     return cls(
         lift_slope=checked_number(d, "lift_slope", p, lo=0, default=THIN_AIRFOIL_LIFT_SLOPE,
                                   unit="1/rad"),
@@ -273,10 +272,12 @@ def _aero(d: dict) -> AerodynamicTheory:
         compressibility=checked_choice(d, "compressibility", p, COMPRESSIBILITY, "none"))
 
 
-def _lattice_options(d: dict) -> dict[str, Any]:
-    """The options of a theory on `aero.lattice` boxes (dlm, corrected-strip): its Mach
-    number (``matched``, the default, or a fixed M [-] in [0, 1)) and boxes."""
-    from ..aero.dlm import DEFAULT_PANELS_CHORDWISE, DEFAULT_PANELS_SPANWISE, MATCHED, MAX_PANELS
+def _lattice_options(d: dict, counts: dict[str, tuple[int, int]]) -> dict[str, Any]:
+    """The options of a theory on lattice boxes (`AerodynamicTheory.on_lattice`: dlm,
+    corrected-strip): its Mach number (``matched``, the default, or a fixed M [-] in
+    [0, 1)) and its integer options ``counts`` ({key: (default, most)}: the boxes, and
+    corrected strip's pieces of the span)."""
+    from ..aero.dlm import MATCHED
 
     p = "aero"
     mach = d.get("mach", MATCHED)
@@ -286,26 +287,8 @@ def _lattice_options(d: dict) -> dict[str, Any]:
         raise ConfigError(f"{p}.mach", mach, f"must be {MATCHED} or a free-stream Mach "
                           "number in [0, 1) (a subsonic kernel)")
     return {"mach": 0.0 if matched else float(mach), "matched": matched,
-            "panels_chordwise": checked_integer(d, "panels_chordwise", p, 1, MAX_PANELS,
-                                                DEFAULT_PANELS_CHORDWISE),
-            "panels_spanwise": checked_integer(d, "panels_spanwise", p, 1, MAX_PANELS,
-                                               DEFAULT_PANELS_SPANWISE)}
-
-
-def _doublet_lattice(d: dict) -> AerodynamicTheory:
-    """``aero.theory: dlm`` with its Mach number and boxes (`_lattice_options`)."""
-    from ..aero.dlm import DoubletLatticeTheory
-
-    return DoubletLatticeTheory(**_lattice_options(d))
-
-
-def _corrected_strip(d: dict) -> AerodynamicTheory:
-    """``aero.theory: corrected-strip``: the Mach number and boxes of its steady lattice
-    (`_lattice_options`) and its pieces of the span [-] in [1, 200] (default 24)."""
-    from ..aero.corrected_strip import DEFAULT_PIECES, MAX_PIECES, CorrectedStripTheory
-
-    return CorrectedStripTheory(**_lattice_options(d), pieces=checked_integer(
-        d, "pieces", "aero", 1, MAX_PIECES, DEFAULT_PIECES))
+            **{key: checked_integer(d, key, p, 1, most, default)
+               for key, (default, most) in counts.items()}}
 
 
 def _damping(v: Any, n_modes: int) -> float | tuple[float, ...]:

@@ -12,7 +12,7 @@ def condition(problem, flow: bool = True, *, title: bool = False) -> str:
     """The flight condition of a result's heading: sweep, altitude, rho and a (``flow``),
     g_s, c_l_alpha and a_c (when not thin-airfoil theory's), the theory (when not the
     default). ``title``: for a figure's title, in words and mathtext, without the flow."""
-    from ..aero.theory import DEFAULT_THEORY, THEORY_NAMES
+    from ..aero.theory import DEFAULT_THEORY
     from ..model.aero import QUARTER_CHORD, THIN_AIRFOIL_LIFT_SLOPE
     from ..model.atmosphere import A0
 
@@ -32,7 +32,7 @@ def condition(problem, flow: bool = True, *, title: bool = False) -> str:
         parts.append(f"{gs} = {', '.join(f'{x:g}' for x in g)} by mode")
     elif g:
         parts.append(f"{gs} = {g:g}")
-    if hasattr(theory, "mesh"):
+    if theory.on_lattice:
         # on lattice boxes (a lifting surface, corrected strips): its boxes and Mach number
         how = "matched" if theory.matched else "fixed"
         pieces = f", {theory.pieces} pieces" if theory.local else ""
@@ -49,7 +49,7 @@ def condition(problem, flow: bool = True, *, title: bool = False) -> str:
         parts.append(f"{cla_sym} = {cla:.5g}/rad{at}, {ac_sym} = "
                      f"{theory.aerodynamic_center:g}, {how}")
     if theory.name != DEFAULT_THEORY:
-        parts.append(f"{THEORY_NAMES.get(theory.name, theory.name)} aerodynamics")
+        parts.append(f"{theory.title} aerodynamics")
     return ", ".join(parts)
 
 

@@ -19,7 +19,7 @@ from aeroflut.aero.corrected_strip import (
     strip_values,
 )
 from aeroflut.aero.strip import StripTheory
-from aeroflut.aero.theory import THEORY_NAMES, theory_class
+from aeroflut.aero.theory import theory_class
 from aeroflut.errors import ConfigError, ModelError
 from aeroflut.io.config import read_yaml
 from aeroflut.model.pieces import StripPieces, with_strip_pieces
@@ -154,7 +154,7 @@ def test_strip_pieces_are_checked():
 
 def test_it_is_a_registered_local_theory_that_names_itself():
     assert theory_class("corrected-strip") is CorrectedStripTheory
-    assert CorrectedStripTheory.local and THEORY_NAMES["corrected-strip"] == "corrected strip"
+    assert CorrectedStripTheory.local and CorrectedStripTheory.title == "corrected strip"
     theory = _problem({"theory": "corrected-strip"}).theory
     assert theory.matched and theory.pieces == DEFAULT_PIECES == 24
     assert theory.mesh == "12 x 48"

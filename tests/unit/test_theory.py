@@ -34,6 +34,7 @@ class FakeLiftingSurface(StripTheory):
     strip theory's forces, declared not local along the span."""
 
     name: ClassVar[str] = "fake-lifting-surface"
+    title: ClassVar[str] = "fake-lifting-surface"
     local: ClassVar[bool] = False
     #: no mesh: its convergence check in the mesh compares it with itself
     mesh: ClassVar[str] = "no"
