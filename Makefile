@@ -16,6 +16,7 @@ install:
 	$(BIN)/pip install -q --no-deps -r $(LOCK)
 	$(BIN)/pip install -q --no-deps --no-build-isolation -e .
 	$(BIN)/pip check
+	$(BIN)/python -m compileall -q aeroflut  # bytecode once: where Python writes none (PYTHONDONTWRITEBYTECODE), every command compiled the package
 	$(BIN)/python -c "from aeroflut.numerics import kernels; kernels.warm_up()"  # compile numba kernels once
 
 # the working-day suite: every test but those marked slow
