@@ -10,6 +10,7 @@ from scipy.linalg import expm
 import aeroflut
 from aeroflut.numerics import chain_solutions, determinant
 from aeroflut.numerics import piecewise as pw
+from aeroflut.solvers.flutter import FlutterProblem
 from aeroflut.solvers.modes import modal_operator
 from tests.helpers import CONFIGS, clamped_layout, random_chain
 
@@ -65,6 +66,23 @@ def test_direct_mode_shapes_equal_the_scaled_basis(config):
     ref = np.array(chain_solutions._evaluated(systems, [s.null_vector() for s in systems],
                                               eta))
     assert _shape_error(Y, ref) < 1e-9
+
+
+@pytest.mark.parametrize("config", ["goland_stepped_store.yaml", "goland_tapered.yaml"])
+def test_direct_flutter_mode_equals_the_scaled_basis(config):
+    """At the flutter point (a complex operator: the strips' unsteady loads) the direct
+    path's mode equals the scaled basis's."""
+    problem = aeroflut.load_config(CONFIGS / config)
+    f = aeroflut.flutter(problem, search="modal").flutter
+    op = FlutterProblem(problem).operator(f.reduced_frequency)
+    A = op.matrix(np.array([f.frequency**2]))
+    eta = np.linspace(0.0, 1.0, 21)
+    Y = chain_solutions._direct_null(A, op.layout, eta)
+    assert Y is not None and np.iscomplexobj(A)
+    systems = pw.scaled_systems(A, op.layout)
+    ref = np.array(chain_solutions._evaluated(systems, [s.null_vector() for s in systems],
+                                              eta))
+    assert _shape_error(Y, ref) < 1e-10
 
 
 def test_a_growing_chain_takes_the_scaled_basis():
