@@ -11,7 +11,7 @@ Two paths, as for the determinant:
   ``expm(s Omega) Y(start)`` (CONSTANT) or a partial Magnus step marched from its
   inboard end (MAGNUS, `_march`). No eigen-decomposition: one ``expm`` per piece and per
   point.
-* **scaled** elsewhere (a stiff chain: warping restraint, stiff shear): the null vector of
+* **scaled** elsewhere (a stiff chain: a warping boundary layer, stiff shear): the null vector of
   the scaled basis's banded matrix G (`piecewise.scaled_systems`), evaluated in each
   piece's own basis (`_evaluated`).
 
@@ -75,11 +75,8 @@ def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray |
             return None
     P = np.linalg.svd(X[:, layout.tip, :])[2][..., -1, :].conj()  # (m, r)
     y0 = (inboard @ P[:, None, :, None])[..., 0]  # (m, pieces, n) at each inboard end
-    finite = layout.finite
-    starts, stops = layout.ends[finite], layout.ends[finite + 1]
-    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)
-    s = (eta - starts[which]) / (stops[which] - starts[which])
-    piece = finite[which]
+    which, s = _located(layout, eta)
+    piece = layout.finite[which]
     Y = np.empty((m, n, len(eta)), dtype=complex)
     magnus = layout.kinds[piece] == MAGNUS
     at = np.flatnonzero(magnus)
@@ -108,7 +105,17 @@ def solve(A: np.ndarray, layout: Layout, rhs: np.ndarray, eta: np.ndarray):
     return _evaluated([system], [x], np.asarray(eta, dtype=float))[0], cond
 
 
+def _located(layout: Layout, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(which, s): the finite piece (an index into ``layout.finite``) of every eta, the
+    outboard one at a junction, and the fraction s of it."""
+    finite = layout.finite
+    starts, stops = layout.ends[finite], layout.ends[finite + 1]
+    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)
+    return which, (eta - starts[which]) / (stops[which] - starts[which])
+
+
 def _dense(system) -> np.ndarray:
+    """G of a scaled-basis system as a dense matrix (from its band storage)."""
     size = system.ab.shape[1]
     G = np.zeros((size, size), dtype=complex)
     i, j = np.indices((size, size))
@@ -127,9 +134,7 @@ def _evaluated(systems: list, xs: list[np.ndarray], eta: np.ndarray) -> list:
     product the same as alone)."""
     first = systems[0]
     layout, n, r, M = first.layout, first.n, first.r, first.M
-    starts, stops = layout.ends[first.finite], layout.ends[first.finite + 1]
-    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, M - 1)
-    s = (eta - starts[which]) / (stops[which] - starts[which])
+    which, s = _located(layout, eta)
     C = np.stack([x[r:].reshape(M, n) for x in xs])  # the coefficients c_k of every piece
     Y = np.empty((len(systems), n, len(eta)), dtype=complex)
     magnus = layout.kinds[first.finite] == MAGNUS
