@@ -46,6 +46,8 @@ class StripTheory:
     title: ClassVar[str] = "strip"
     local: ClassVar[bool] = True
     on_lattice: ClassVar[bool] = False
+    #: no integer options (`AerodynamicTheory.counts`)
+    counts: ClassVar[dict[str, tuple[int, int]]] = {}
     #: the ``aero`` keys this theory takes (besides ``theory``), and why another theory's
     #: keys are not its own (none said: the config names the theories that take them)
     options: ClassVar[tuple[str, ...]] = ("lift_slope", "aerodynamic_center",

@@ -88,6 +88,7 @@ class AerodynamicTheory(Protocol):
     title: ClassVar[str]
     local: ClassVar[bool]
     on_lattice: ClassVar[bool]
+    counts: ClassVar[dict[str, tuple[int, int]]]
     options: ClassVar[tuple[str, ...]]
     refused: ClassVar[dict[str, str]]
     match_tol: ClassVar[float]

@@ -6,6 +6,7 @@
                  blocks), shared by the two determinants
     determinant  the exact cantilever determinant of an operator, stable for stiff A
     piecewise    the exact determinant of a chain of pieces (span-varying wings)
+    chain_solutions  a chain's solutions along the span: mode shapes, forced solutions
     stiff        the stiff warping pair split off exactly (Chang's decoupling)
     roots        root finders and zero counts on log-determinants
 """

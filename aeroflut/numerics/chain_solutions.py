@@ -1,7 +1,8 @@
 """The solutions of a chain along the span (`numerics.piecewise`): the nontrivial ones at
-roots of det D (mode shapes, `null_solutions`) and the one with given tip rows (`solve`).
+roots of det D (mode shapes, `null_solutions`) and the one with given tip rows (`solve`,
+on the scaled basis).
 
-Two paths, as for the determinant:
+The null solutions take two paths, as the determinant does, chain by chain:
 
 * **direct**, where the chain's transfer grows little (every factor ``expm(Omega_j)`` and
   every partial product ``expm(Omega_j) ... expm(Omega_1) R`` has entries of at most
@@ -16,8 +17,10 @@ Two paths, as for the determinant:
   piece's own basis (`_evaluated`).
 
 The two give the same solution to the digits the direct product keeps (at most
-``log10 SHAPES_GROWTH_MAX`` lost: about 1e-11 relative on the bench's stepped and tapered
-wings, tested).
+``log10 SHAPES_GROWTH_MAX`` lost: within 1e-10 on the bench's stepped and tapered wings
+and on random chains of every kind of piece, tested). A station at a junction takes the
+outboard piece, one at the tip the last finite piece (`Layout.locate`: a tip store's
+inboard side), on both paths.
 """
 
 from __future__ import annotations
@@ -47,50 +50,56 @@ SHAPES_GROWTH_MAX = 1e6
 
 def null_solutions(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray:
     """The nontrivial solutions Y (m, n, len(eta)) at roots of det D, for a stack of chains
-    A (m, n_nodes, n, n), evaluated at every eta (each up to a factor): directly where the
-    chains' transfers grow little, else on the scaled basis (module docstring)."""
+    A (m, n_nodes, n, n), evaluated at every eta (each up to a factor): directly for the
+    chains whose transfers grow little, on the scaled basis for the others (module
+    docstring)."""
     A = np.asarray(A)
     eta = np.asarray(eta, dtype=float)
-    Y = _direct_null(A, layout, eta)
-    if Y is not None:
-        return Y
-    systems = scaled_systems(A, layout)
-    return np.array(_evaluated(systems, [s.null_vector() for s in systems], eta))
+    Y, direct = _direct_null(A, layout, eta)
+    if not direct.all():
+        rest = np.flatnonzero(~direct)
+        systems = scaled_systems(A[rest], layout)
+        Y[rest] = _evaluated(systems, [s.null_vector() for s in systems], eta)
+    return Y
 
 
-def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray | None:
-    """`null_solutions` from the products of the pieces' ``expm`` (module docstring), or
-    None where some factor or partial product of a chain exceeds SHAPES_GROWTH_MAX."""
+def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray):
+    """(Y, direct): `null_solutions` from the products of the pieces' ``expm`` (module
+    docstring) for the chains whose factors and partial products stay within
+    SHAPES_GROWTH_MAX (``direct``, (m,)), Y of the others left unset."""
     m, n = A.shape[0], A.shape[-1]
     Om = exponents(A, layout)
-    Phi = expm_stack(Om.reshape(-1, n, n)).reshape(Om.shape)
-    if not np.abs(Phi).max() <= SHAPES_GROWTH_MAX:  # nan too
-        return None
-    X = np.broadcast_to(layout.root, (m, *layout.root.shape)).astype(Phi.dtype)
-    inboard = np.empty((m, Om.shape[1], *X.shape[1:]), dtype=Phi.dtype)
-    for j in range(Om.shape[1]):
-        inboard[:, j] = X
-        X = Phi[:, j] @ X
-        if not np.abs(X).max() <= SHAPES_GROWTH_MAX:
-            return None
-    P = np.linalg.svd(X[:, layout.tip, :])[2][..., -1, :].conj()  # (m, r)
-    y0 = (inboard @ P[:, None, :, None])[..., 0]  # (m, pieces, n) at each inboard end
-    which, s = _located(layout, eta)
-    piece = layout.finite[which]
     Y = np.empty((m, n, len(eta)), dtype=complex)
+    with np.errstate(all="ignore"):  # a growing chain's products overflow: not used
+        Phi = expm_stack(Om.reshape(-1, n, n)).reshape(Om.shape)
+        big = np.abs(Phi).max(axis=(1, 2, 3))
+        X = np.broadcast_to(layout.root, (m, *layout.root.shape)).astype(Phi.dtype)
+        inboard = np.empty((m, Om.shape[1], *X.shape[1:]), dtype=Phi.dtype)
+        for j in range(Om.shape[1]):
+            inboard[:, j] = X
+            X = Phi[:, j] @ X
+            big = np.maximum(big, np.abs(X).max(axis=(1, 2)))
+    direct = big <= SHAPES_GROWTH_MAX  # False for nan
+    q = np.flatnonzero(direct)
+    if q.size == 0:
+        return Y, direct
+    P = np.linalg.svd(X[q][:, layout.tip, :])[2][..., -1, :].conj()  # (m, r)
+    y0 = (inboard[q] @ P[:, None, :, None])[..., 0]  # (m, pieces, n) at each inboard end
+    which, s = layout.locate(eta)
+    piece = layout.finite[which]
     magnus = layout.kinds[piece] == MAGNUS
     at = np.flatnonzero(magnus)
     if at.size:
-        nodes = A[:, layout.first_node[piece[at]][:, None] + np.arange(3)]
+        nodes = A[q][:, layout.first_node[piece[at]][:, None] + np.arange(3)]
         ys = _march(nodes.reshape(-1, 3, n, n), y0[:, piece[at]].reshape(-1, n),
-                    np.tile(s[at], m))
-        Y[:, :, at] = ys.reshape(m, at.size, n).transpose(0, 2, 1)
+                    np.tile(s[at], q.size))
+        Y[q[:, None], :, at[None, :]] = ys.reshape(q.size, at.size, n)
     at = np.flatnonzero(~magnus)
     if at.size:
-        E = expm_stack((s[at][None, :, None, None] * Om[:, piece[at]]).reshape(-1, n, n))
-        ys = E.reshape(m, at.size, n, n) @ y0[:, piece[at], :, None]
-        Y[:, :, at] = ys[..., 0].transpose(0, 2, 1)
-    return Y
+        E = expm_stack((s[at][None, :, None, None] * Om[q][:, piece[at]]).reshape(-1, n, n))
+        ys = E.reshape(q.size, at.size, n, n) @ y0[:, piece[at], :, None]
+        Y[q[:, None], :, at[None, :]] = ys[..., 0]
+    return Y, direct
 
 
 def solve(A: np.ndarray, layout: Layout, rhs: np.ndarray, eta: np.ndarray):
@@ -103,15 +112,6 @@ def solve(A: np.ndarray, layout: Layout, rhs: np.ndarray, eta: np.ndarray):
     G = _dense(system)
     cond = float(np.linalg.cond(G, 1)) if system.info == 0 else np.inf
     return _evaluated([system], [x], np.asarray(eta, dtype=float))[0], cond
-
-
-def _located(layout: Layout, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(which, s): the finite piece (an index into ``layout.finite``) of every eta, the
-    outboard one at a junction, and the fraction s of it."""
-    finite = layout.finite
-    starts, stops = layout.ends[finite], layout.ends[finite + 1]
-    which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)
-    return which, (eta - starts[which]) / (stops[which] - starts[which])
 
 
 def _dense(system) -> np.ndarray:
@@ -134,7 +134,7 @@ def _evaluated(systems: list, xs: list[np.ndarray], eta: np.ndarray) -> list:
     product the same as alone)."""
     first = systems[0]
     layout, n, r, M = first.layout, first.n, first.r, first.M
-    which, s = _located(layout, eta)
+    which, s = layout.locate(eta)
     C = np.stack([x[r:].reshape(M, n) for x in xs])  # the coefficients c_k of every piece
     Y = np.empty((len(systems), n, len(eta)), dtype=complex)
     magnus = layout.kinds[first.finite] == MAGNUS

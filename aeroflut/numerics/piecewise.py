@@ -123,6 +123,15 @@ class Layout:
         n, r = self.root.shape
         return _band(n, r, len(self.finite), len(self.tip))
 
+    def locate(self, eta: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(which, s) of points eta: the finite piece of each (an index into `finite`;
+        at a junction the outboard one, at the tip the last finite piece, so a station
+        at a tip store has its inboard side) and the fraction s of it."""
+        finite = self.finite
+        starts, stops = self.ends[finite], self.ends[finite + 1]
+        which = np.clip(np.searchsorted(starts, eta, side="right") - 1, 0, len(finite) - 1)
+        return which, (eta - starts[which]) / (stops[which] - starts[which])
+
     def node_positions(self) -> np.ndarray:
         """The eta of the finite nodes: a CONSTANT piece's middle, a MAGNUS step's Gauss
         nodes."""
@@ -181,16 +190,14 @@ def along_span(A: np.ndarray, layout: Layout, eta: np.ndarray) -> np.ndarray:
     """The operator (len(eta), n, n) of a chain of node matrices A (n_nodes, n, n), each a
     piece's operator times its length, at the points eta of its finite pieces: constant
     on a CONSTANT piece, the quadratic through the Gauss nodes on a MAGNUS step."""
-    eta = np.asarray(eta, dtype=float)
-    finite = layout.finite
-    j = finite[np.clip(np.searchsorted(layout.ends[finite], eta, side="right") - 1, 0,
-                       len(finite) - 1)]
-    e0, h = layout.ends[j], layout.ends[j + 1] - layout.ends[j]
+    which, s = layout.locate(np.asarray(eta, dtype=float))
+    j = layout.finite[which]
+    h = layout.ends[j + 1] - layout.ends[j]
     first = layout.first_node[j]
     out = A[first] / h[:, None, None]
     magnus = layout.kinds[j] == MAGNUS
     if magnus.any():
-        L = magnus_interpolation((eta[magnus] - e0[magnus]) / h[magnus])
+        L = magnus_interpolation(s[magnus])
         nodes = A[first[magnus][:, None] + np.arange(3)]
         out[magnus] = np.einsum("ma,maij->mij", L, nodes) / h[magnus][:, None, None]
     return out
@@ -471,7 +478,6 @@ class _System:
             x = self.solve(x)
             x = x / np.linalg.norm(x)
         return x
-
 
 
 def scaled_systems(A: np.ndarray, layout: Layout) -> list[_System]:

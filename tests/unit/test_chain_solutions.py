@@ -49,7 +49,7 @@ def test_identical_pieces_give_the_cantilever_mode_shapes(overrides, direct, m):
     ref = determinant.null_solutions(A, nd, eta, stiff=op.stiff)
     layout = clamped_layout(2 * nd, [pw.CONSTANT] * m)
     chain = np.repeat(A[:, None] / m, m, axis=1)
-    assert (chain_solutions._direct_null(chain, layout, eta) is not None) == direct
+    assert np.all(chain_solutions._direct_null(chain, layout, eta)[1] == direct)
     assert _shape_error(chain_solutions.null_solutions(chain, layout, eta), ref) < 1e-8
 
 
@@ -60,12 +60,12 @@ def test_direct_mode_shapes_equal_the_scaled_basis(config):
     scaled basis's mode shapes of six modes at the pieces' ends and inside them."""
     op, A = _in_vacuo(config, modes=6)
     eta = np.linspace(0.0, 1.0, 37)
-    Y = chain_solutions._direct_null(A, op.layout, eta)
-    assert Y is not None
+    Y, direct = chain_solutions._direct_null(A, op.layout, eta)
+    assert direct.all()
     systems = pw.scaled_systems(A, op.layout)
     ref = np.array(chain_solutions._evaluated(systems, [s.null_vector() for s in systems],
                                               eta))
-    assert _shape_error(Y, ref) < 1e-9
+    assert _shape_error(Y, ref) < 1e-10
 
 
 @pytest.mark.parametrize("config", ["goland_stepped_store.yaml", "goland_tapered.yaml"])
@@ -77,12 +77,50 @@ def test_direct_flutter_mode_equals_the_scaled_basis(config):
     op = FlutterProblem(problem).operator(f.reduced_frequency)
     A = op.matrix(np.array([f.frequency**2]))
     eta = np.linspace(0.0, 1.0, 21)
-    Y = chain_solutions._direct_null(A, op.layout, eta)
-    assert Y is not None and np.iscomplexobj(A)
+    Y, direct = chain_solutions._direct_null(A, op.layout, eta)
+    assert direct.all() and np.iscomplexobj(A)
     systems = pw.scaled_systems(A, op.layout)
     ref = np.array(chain_solutions._evaluated(systems, [s.null_vector() for s in systems],
                                               eta))
     assert _shape_error(Y, ref) < 1e-10
+
+
+def _singular_chain(seed: int, stiff: float = 0.0):
+    """A random chain (every kind of piece, a store at the tip, complex) whose first root
+    state is a null vector of the tip rows of its transfer: det D = 0, and its solution
+    is that state carried through the pieces."""
+    A, layout = random_chain(seed, stiff=stiff)
+    A = A[:1]
+    T = pw.transfer(A, layout)[0]
+    u = np.linalg.svd(T[layout.tip])[2][-1].conj()  # T[tip] u = 0
+    R = np.linalg.qr(np.column_stack([u, layout.root[:, 1:]]))[0]
+    R[:, 0] = u
+    return A, pw.Layout(kinds=layout.kinds, ends=layout.ends, root=R, tip=layout.tip), u
+
+
+def test_direct_null_solution_of_random_chains_is_the_carried_root_state():
+    """At every piece end (junctions, a store's stations, the tip) the direct path's
+    solution is the root state carried by the pieces' ``expm`` (up to a factor), and
+    equals the scaled basis's; a store at the tip is seen from its inboard side."""
+    for seed in range(3):
+        A, layout, u = _singular_chain(seed)
+        eta = np.unique(layout.ends)
+        Y, direct = chain_solutions._direct_null(A, layout, eta)
+        assert direct.all()
+        Om = pw.exponents(A, layout)[0]
+        y, carried = u, []
+        for j, kind in enumerate(layout.kinds):  # at every finite piece's start, the end
+            if kind != pw.POINT:
+                carried.append(y)
+            y = expm(Om[j]) @ y
+            if kind != pw.POINT:
+                end = y
+        ref = np.array([*carried, end]).T[None]
+        assert _shape_error(Y, ref) < 1e-12
+        systems = pw.scaled_systems(A, layout)
+        scaled = np.array(chain_solutions._evaluated(systems, [s.null_vector() for s in
+                                                               systems], eta))
+        assert _shape_error(Y, scaled) < 1e-10
 
 
 def test_a_growing_chain_takes_the_scaled_basis():
@@ -90,7 +128,7 @@ def test_a_growing_chain_takes_the_scaled_basis():
     no direct solution: `null_solutions` gives the scaled basis's."""
     A, layout = random_chain(3, stiff=20.0)
     eta = np.linspace(0.0, 1.0, 9)
-    assert chain_solutions._direct_null(A, layout, eta) is None
+    assert not chain_solutions._direct_null(A, layout, eta)[1].any()
     systems = pw.scaled_systems(A, layout)
     ref = chain_solutions._evaluated(systems, [s.null_vector() for s in systems], eta)
     assert np.array_equal(chain_solutions.null_solutions(A, layout, eta), np.array(ref))
@@ -116,3 +154,17 @@ def test_null_solution_and_solve_satisfy_the_chain():
     assert np.allclose(y[layout.tip], [1.0, -2.0, 0.5], atol=1e-11)
 
 
+
+
+def test_each_chain_of_a_stack_takes_its_own_path():
+    """A stack of a chain that grows little and one that grows e^20: the first directly,
+    the second on the scaled basis, each as alone."""
+    mild, layout = random_chain(3)
+    steep, same = random_chain(3, stiff=20.0)
+    assert np.array_equal(layout.root, same.root)
+    A = np.stack([mild[0], steep[0]])
+    eta = np.linspace(0.0, 1.0, 9)
+    assert list(chain_solutions._direct_null(A, layout, eta)[1]) == [True, False]
+    Y = chain_solutions.null_solutions(A, layout, eta)
+    for q in range(2):
+        assert np.array_equal(Y[q], chain_solutions.null_solutions(A[q:q + 1], layout, eta)[0])
