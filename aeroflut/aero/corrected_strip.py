@@ -81,8 +81,7 @@ class CorrectedStripTheory(StripTheory):
         "panels_chordwise": (DEFAULT_PANELS_CHORDWISE, MAX_PANELS),
         "panels_spanwise": (DEFAULT_PANELS_SPANWISE, MAX_PANELS),
         "pieces": (DEFAULT_PIECES, MAX_PIECES)}
-    options: ClassVar[tuple[str, ...]] = ("mach", "panels_chordwise", "panels_spanwise",
-                                          "pieces")
+    options: ClassVar[tuple[str, ...]] = ("mach", *counts)
     refused: ClassVar[dict[str, str]] = {
         "lift_slope": "the vortex lattice gives each piece's",
         "aerodynamic_center": "the vortex lattice gives each piece's",

@@ -250,7 +250,7 @@ class DoubletLatticeTheory:
     #: the kernel has the Mach number in it: no correction of a lift-curve slope
     compressibility: ClassVar[str] = "none"
     #: the ``aero`` keys this theory takes (besides ``theory``)
-    options: ClassVar[tuple[str, ...]] = ("mach", "panels_chordwise", "panels_spanwise")
+    options: ClassVar[tuple[str, ...]] = ("mach", *counts)
     #: why the strip theories' options are not its own
     refused: ClassVar[dict[str, str]] = {
         "compressibility": "its kernel has the Mach number in it (aero.mach)",
