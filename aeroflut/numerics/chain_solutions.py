@@ -31,6 +31,7 @@ from .piecewise import (
     MAGNUS,
     MAGNUS_NODES,
     Layout,
+    carried,
     expm_stack,
     exponents,
     magnus6,
@@ -72,13 +73,7 @@ def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray):
     Y = np.empty((m, n, len(eta)), dtype=complex)
     with np.errstate(all="ignore"):  # a growing chain's products overflow: not used
         Phi = expm_stack(Om.reshape(-1, n, n)).reshape(Om.shape)
-        big = np.abs(Phi).max(axis=(1, 2, 3))
-        X = np.broadcast_to(layout.root, (m, *layout.root.shape)).astype(Phi.dtype)
-        inboard = np.empty((m, Om.shape[1], *X.shape[1:]), dtype=Phi.dtype)
-        for j in range(Om.shape[1]):
-            inboard[:, j] = X
-            X = Phi[:, j] @ X
-            big = np.maximum(big, np.abs(X).max(axis=(1, 2)))
+        inboard, X, big = carried(Phi, layout.root)
     direct = big <= SHAPES_GROWTH_MAX  # False for nan
     q = np.flatnonzero(direct)
     if q.size == 0:

@@ -64,8 +64,7 @@ from .kernels import (
 
 __all__ = ["CONSTANT", "MAGNUS", "MAGNUS_NODES", "MAGNUS_WEIGHTS", "POINT", "Layout",
            "Polynomial", "along_span", "exponents", "log_det", "log_det_direct", "magnus6",
-           "magnus_interpolation",
-           "scaled_systems", "transfer"]
+           "carried", "magnus_interpolation", "scaled_systems", "transfer"]
 
 #: the Gauss-Legendre nodes of a MAGNUS step, as fractions of the step, and their weights
 #: on [-1, 1]
@@ -262,18 +261,27 @@ def expm_stack(M: np.ndarray) -> np.ndarray:
     return chain_transfer(M[:, None], np.array([CONSTANT]))
 
 
+def carried(Phi: np.ndarray, root: np.ndarray):
+    """(inboard (..., m, n, r), X (..., n, r), growth (...)): the root states (n, r)
+    carried through the factors Phi (..., m, n, n) of chains, root to tip: the states
+    before every factor, after the last, and the largest entry of any factor or partial
+    product (nan or inf where they overflow)."""
+    X = np.broadcast_to(root, (*Phi.shape[:-3], *root.shape)).astype(Phi.dtype)
+    inboard = np.empty((*Phi.shape[:-1], root.shape[1]), dtype=Phi.dtype)
+    big = np.max(np.abs(Phi), axis=(-3, -2, -1))
+    for j in range(Phi.shape[-3]):
+        inboard[..., j, :, :] = X
+        X = Phi[..., j, :, :] @ X
+        big = np.maximum(big, np.max(np.abs(X), axis=(-2, -1)))
+    return inboard, X, big
+
+
 def _chain_numpy(A: np.ndarray, layout: Layout):
     """(log det D, growth) of `log_det_chain` without numba (scipy's expm)."""
     from scipy.linalg import expm
 
-    Om = exponents(A, layout)
     with np.errstate(all="ignore"):
-        Phi = expm(Om)
-        X = np.broadcast_to(layout.root, (*A.shape[:-3], *layout.root.shape)).astype(Phi.dtype)
-        big = np.max(np.abs(Phi), axis=(-3, -2, -1))
-        for j in range(Om.shape[-3]):
-            X = Phi[..., j, :, :] @ X
-            big = np.maximum(big, np.max(np.abs(X), axis=(-2, -1)))
+        _, X, big = carried(expm(exponents(A, layout)), layout.root)
         big = np.where(np.isfinite(big), big, np.inf)
         return logdet(X[..., layout.tip, :]), big
 
