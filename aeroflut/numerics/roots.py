@@ -334,6 +334,40 @@ def count_zeros_real_many(
     return out
 
 
+def count_zeros_deflated(
+    logf: Callable[[np.ndarray], np.ndarray],
+    zeros,
+    a: float,
+    b: float,
+    la: complex,
+    lb: complex,
+    *,
+    n: int = 8,
+    aspect: float = 0.25,
+) -> int | None:
+    """The zeros of an f real on the real axis inside the ellipse around (a, b) less the
+    real points ``zeros`` inside it: the winding of the deflated ``f(z) / prod_i (z -
+    zeros_i)`` (`count_zeros_real`; points outside the ellipse add none), ``la``, ``lb``
+    the log values of f at a and b. A zero of f left out counts +1, a point taken twice
+    -1; None where the count is not resolved.
+
+    Where the points are f's zeros to a few digits, the deflated function has no zero
+    near the real axis, and its phase turns slowly along one contour over all of them
+    (a flat ellipse, aspect 0.25): on the Goland wings 12-14 evaluations over six natural
+    frequencies and 21-23 over ten (n = 8 first points), where the determinant's own
+    count, in pieces between its roots, took 35-39 over six."""
+    zeros = np.asarray(zeros, dtype=float)
+
+    def deflated(z):
+        z = np.asarray(z, dtype=complex)
+        return np.asarray(logf(z), dtype=complex) - np.sum(np.log(z[..., None] - zeros), axis=-1)
+
+    ends = np.array([a, b], dtype=complex)
+    shift = np.sum(np.log(ends[:, None] - zeros), axis=-1)
+    return count_zeros_real_many(deflated, [a], [b], [la - shift[0]], [lb - shift[1]], n=n,
+                                 aspect=aspect)[0]
+
+
 def _phase_changes(logf, c: np.ndarray, r: np.ndarray, aspect: float, t: np.ndarray,
                    L: np.ndarray, n_max: int, log_step: float | None) -> list[float | None]:
     """The total change of arg f along each path ``_ellipse(c[k], r[k], aspect, t)``

@@ -19,11 +19,12 @@ Two shortcuts for parametric studies: results are cached by the in-vacuo operato
 over aerodynamic data only, sweep angle or density, reuses the modes bit for bit), and
 ``guess`` (the frequencies of a neighbouring wing) replaces the scan by a
 batched secant from each guess; it is accepted only if every root converges, the roots
-stay distinct and in order, none moved by more than `GUESS_MOVE`, and the sign of
-``det D`` flips once from near zero to between the first two roots, between each next
-pair and to just above the last (`LAST_PROBE`; an odd number of skipped roots shows),
-and the argument principle counts, from zero, exactly the roots continued (the scan's
-certificate, at about the cost of the continuation itself), else the full scan runs.
+stay distinct and in order, none moved by more than `GUESS_MOVE`, and the argument
+principle finds no zero of ``det D`` left once the continued roots are divided out
+(`roots.count_zeros_deflated`: one flat contour from ``-omega`` near zero, det D being
+even in omega, to just above the last certified root: a root skipped leaves +1, one
+taken twice -1), else the full scan runs: a continued result is certified as a scanned
+one, as many roots below its highest certified one as it continued.
 Sweeps continue only from a neighbour whose in-vacuo operator is within
 `CONTINUE_CHANGE`.
 """
@@ -47,6 +48,7 @@ from ..numerics.roots import (
     bracketed_real_root,
     bracketed_real_roots,
     count_zeros,
+    count_zeros_deflated,
     count_zeros_real,
     count_zeros_real_many,
     real_sign,
@@ -83,14 +85,12 @@ GUESS_MOVE = 0.1
 CONTINUE_CHANGE = 0.05
 #: the continuation's secant: second start (relative offset) and tolerance [-]
 SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
-#: continued roots closer than this (relative) are one root taken twice; the last
-#: parity probe lies this far above the last root where a next root is within
-#: LAST_PROBE grid steps of it [-]
+#: continued roots closer than this (relative) are one root taken twice; the count of a
+#: continuation ends this far above the last certified root [-]
 DISTINCT = 1e-6
-#: the last parity probe of a continuation (the end of its count) lies this many grid
-#: steps (`_frequency_step`) above the last root: a contour through a point 1e-6 above a
-#: root resolves it by halving its steps there some 14 times, one determinant a time [-]
-LAST_PROBE = 0.5
+#: the count of a continuation (`roots.count_zeros_deflated`): its first points on the
+#: upper half of a flat ellipse [-]
+DEFLATED_POINTS, DEFLATED_ASPECT = 8, 0.25
 #: a bracket of `_isolate` narrower than this (relative) holds a multiple root; the
 #: minimum of |det D| is located to a tenth of it [-]
 MULTIPLE_ROOT = 1e-12
@@ -295,10 +295,10 @@ def natural_frequencies(
         principle's count (default all ``n_modes``; all with ``omega_max``): the others
         are the extra modes of a modal basis (`flutter.modal_search.MODAL_EXTRA`), found
         by the scan's sign changes or the continuation's secant (distinct, in order;
-        the parity and the count end between the last certified root and the next), where a
-        missed one would only change the basis, whose crossings are solved and checked
-        on the exact determinant (the count's contour winds by about pi per root: three
-        extra roots cost a third more evaluations)
+        the count ends between the last certified root and the next), where a missed one
+        would only change the basis, whose crossings are solved and checked on the exact
+        determinant (the scan's count winds by about pi per root: three extra roots
+        would cost it a third more evaluations)
     """
     analysis = wing.analysis if isinstance(wing, Problem) else Analysis()
     wing = wing.wing if isinstance(wing, Problem) else wing
@@ -325,7 +325,6 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
                certified: int) -> ModesResult | None:
     """The roots continued from ``guess`` by a batched secant, or None if doubtful; the
     lowest ``certified`` of them counted (`natural_frequencies`)."""
-    omega_low = _scan_start(wing)  # below every natural frequency: the first probe
     # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
     # iterates only gain rounding-level imaginary parts from the log's phase
     op = det.op
@@ -338,62 +337,18 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
     if not ok:
         return None
 
-    def f(z):
-        return det(z * z)
-
-    # parity: det D changes sign at every (simple) root, so from near omega = 0 to
-    # between the first two roots, between each next pair, and to the last probe above
-    # the last root, the sign must flip once; an odd number of roots skipped in an
-    # interval (secants that converged to higher roots) leaves it unflipped. The last
-    # probe lies LAST_PROBE grid steps above the last root (the count's contour then
-    # passes no closer to it than to the others), or, where a next root lies that close
-    # (the parity or the count shows it), DISTINCT above it
-    mids = np.concatenate([[omega_low], (w[:-1] + w[1:]) / 2])
-    if certified < len(w):  # the basis's extra roots are neither probed nor counted: the
-        # parity and the count end between the last certified root and the next
-        probes = mids[:certified + 1]
-        L = det(probes**2)
-        sign = np.cos(L.imag)
-        if not np.all(sign[:-1] * sign[1:] < 0) or _zeros_below(f, omega_low, L[0]) != 0:
-            return None
-        return _agree(wing, det, w, probes, _pieces(wing, f, probes, L), certified)
-    tight = w[-1] * (1 + DISTINCT)
-    wide = max(w[-1] + LAST_PROBE * _frequency_step(wing, w[-1]), tight)
-    probes = np.append(mids, wide)
-    L = det(probes**2)
-    sign = np.cos(L.imag)  # +-1: det D is real
-    if not np.all(sign[:-2] * sign[1:-1] < 0):
+    # the argument principle on det D with the continued roots divided out (no zero left:
+    # none missed, none taken twice), over one contour from
+    # -omega_low (det D(omega^2) is even in omega: any root near 0 is inside) to just
+    # above the last certified root (the extra roots of a modal basis lie beyond it)
+    low, top = _scan_start(wing), w[certified - 1] * (1 + DISTINCT)
+    L = det(np.array([low, top]) ** 2)
+    left = count_zeros_deflated(lambda z: det(z * z), w, -low, top, L[0], L[1],
+                                n=DEFLATED_POINTS, aspect=DEFLATED_ASPECT)
+    if left != 0:
         return None
-    if sign[-2] * sign[-1] > 0:  # an even number of roots up to the wide probe
-        probes[-1], L[-1] = tight, det(np.array([tight**2]))[0]
-        if sign[-2] * np.cos(L[-1].imag) > 0:
-            return None
-    # parity cannot see an even number of skipped roots: the argument principle's count
-    # can, from zero: none below the first probe, and in each piece the roots continued
-    if _zeros_below(f, omega_low, L[0]) != 0:
-        return None
-    pieces = _pieces(wing, f, probes, L)
-    a, b, n = pieces[-1]
-    if probes[-1] == wide and wide > tight and n is not None \
-            and n > np.count_nonzero((w > a) & (w < b)):
-        # more roots in the last piece than continued: a next one below the wide probe,
-        # or one skipped; the last piece counted again to the tight probe tells
-        i = int(np.searchsorted(probes, a, side="right")) - 1  # the probe at or below a
-        probes[-1], L[-1] = tight, det(np.array([tight**2]))[0]
-        pieces = [p for p in pieces if p[1] <= probes[i]] + _pieces(wing, f, probes[i:],
-                                                                    L[i:])
-    return _agree(wing, det, w, probes, pieces, certified)
-
-
-def _agree(wing: Wing, det: Determinant, w: np.ndarray, probes: np.ndarray, pieces,
-           certified: int) -> ModesResult | None:
-    """The continued roots w [rad/s] as a result if every counted piece (a, b, count)
-    holds as many of them as it counts, else None."""
-    for a, b, n in pieces:
-        if n != np.count_nonzero((w > a) & (w < b)):
-            return None
     return ModesResult(frequencies=tuple(float(x) for x in w), omega_h=wing.omega_h,
-                       n_det=det.n_det, omega_max=float(probes[-1]), verified=True,
+                       n_det=det.n_det, omega_max=float(top), verified=True,
                        certified=certified)
 
 

@@ -40,25 +40,22 @@ def test_continued_frequencies_equal_the_scan():
     assert aeroflut.natural_frequencies(wing, 10).verified
 
 
-@pytest.mark.parametrize("steps", [0.5, 30.0, 50.0])
-def test_the_last_probe_steps_back_where_a_next_root_is_near(monkeypatch, steps):
-    """The count of a continuation ends LAST_PROBE grid steps above its last root; with a
-    next root below that end (LAST_PROBE widened to 30 steps: the 10th Goland root, an
-    even number of roots there, which the parity shows; to 50: the 10th and 11th, an odd
-    one, which the count of the last piece shows), it ends 1e-6 above the last root
-    instead, and the continuation still stands: the scan's roots to 1e-10, certified,
-    at a fraction of its cost."""
+@pytest.mark.parametrize("certified", [9, 6])
+def test_the_count_of_a_continuation_ends_just_above_its_last_certified_root(certified):
+    """The count of a continuation (the determinant with the continued roots divided out)
+    ends DISTINCT above its last certified root, the extra roots of a modal basis beyond
+    it: the scan's roots to 1e-10, certified, at a fraction of its cost."""
     from aeroflut.solvers import modes
 
-    monkeypatch.setattr(modes, "LAST_PROBE", steps)
     config = ROOT / "configs" / "goland.yaml"
-    wing, guess, cold, warm = cold_and_continued(config, "inertia.cg_offset", 0.2, 0.201, 9)
-    assert warm.verified and np.allclose(warm.frequencies, cold.frequencies, rtol=1e-10,
-                                         atol=0)
-    assert warm.n_det < cold.n_det / 2
-    top = warm.frequencies[-1]
-    assert (warm.omega_max == pytest.approx(top * (1 + modes.DISTINCT), rel=1e-12)) \
-        == (steps > 1)
+    wing, guess, cold, _ = cold_and_continued(config, "inertia.cg_offset", 0.2, 0.201, 9)
+    aeroflut.clear_caches()
+    warm = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=certified)
+    assert warm.verified and warm.certified == certified
+    assert np.allclose(warm.frequencies, cold.frequencies, rtol=1e-10, atol=0)
+    assert warm.n_det < cold.n_det / 3
+    top = warm.frequencies[certified - 1]
+    assert warm.omega_max == pytest.approx(top * (1 + modes.DISTINCT), rel=1e-12)
 
 
 @pytest.mark.parametrize("bad", ["far", "merged", "skipped pair"])
@@ -68,8 +65,7 @@ def test_a_doubtful_guess_falls_back_to_the_scan(goland, bad):
     six = np.array(aeroflut.natural_frequencies(goland, 6).frequencies)
     ref = six[:4]
     # 'far': every guess 30 % off; 'merged': two guesses on the same root; 'skipped
-    # pair': the guesses of modes 1, 2, 5, 6 (the parity of det D between the continued
-    # roots cannot see the two skipped ones, the argument principle's count can)
+    # pair': the guesses of modes 1, 2, 5, 6 (two roots left in the count's contour)
     guess = {"far": ref * 1.3, "merged": np.array([ref[0], ref[1], ref[1] * 1.001, ref[3]]),
              "skipped pair": six[[0, 1, 4, 5]]}[bad]
     aeroflut.clear_caches()
@@ -91,8 +87,8 @@ def _fig04_wing(ar: float, r: float):
 def test_a_guess_that_skips_roots_is_refused(source, target):
     """Continued from a distant wing, the secants can converge to higher roots: the AR = 4
     frequencies reach modes 4-12 of the AR = 13 wing, and from R = 0 the 9th guess lands
-    on the 10th root at R = 50. The parity of det D between the roots shows the skipped
-    ones, and the scan runs instead."""
+    on the 10th root at R = 50. The count of the continuation finds the skipped ones
+    left in its contour, and the scan runs instead."""
 
     aeroflut.clear_caches()
     guess = aeroflut.natural_frequencies(_fig04_wing(*source), 9).frequencies

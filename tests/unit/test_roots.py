@@ -11,6 +11,7 @@ from aeroflut.numerics.roots import (
     bracketed_real_root,
     bracketed_real_roots,
     count_zeros,
+    count_zeros_deflated,
     count_zeros_real,
     first_real_root,
     real_sign,
@@ -75,6 +76,39 @@ def test_count_on_the_upper_half_equals_the_closed_contour(real, pairs):
             inside(np.complex128(p), aspect) for p in pairs)
         assert count_zeros_real(f, 0.0, 4.0, aspect=aspect) == expected
         assert count_zeros(f, 0.0, 4.0, aspect=aspect, n=256) == expected
+
+
+def _sine_log(z):
+    """log of ``sin(z)``, entire with the zeros k pi and an exponential growth off the axis
+    (the phase along the top of a long ellipse turns as ``-Re z``) [-]."""
+    z = np.asarray(z, dtype=complex)
+    return np.log(np.sin(z))
+
+
+@pytest.mark.parametrize(("zeros", "left"), [
+    ((0, 1, 2, 3, 4, 5, 6), 0),            # every zero divided out: none left
+    ((0, 1, 2, 4, 5, 6), 1),               # one left out
+    ((0, 1, 2, 3, 3 + 1e-6, 4, 5, 6), -1),  # one taken twice
+    ((0, 1, 2, 3, 3.5, 4, 5, 6), -1),       # a point that is no zero
+    ((0, 1, 2, 3, 4, 5, 6, 7, 8), 0),       # points beyond the contour change nothing
+])
+def test_the_deflated_count_sees_what_is_left_out_or_taken_twice(zeros, left):
+    """The zeros of sin z in (-0.1, 6 pi + 1e-6 pi) but for given points (multiples of
+    pi, to 1e-12, as a secant leaves them): a few evaluations, the plain count of the
+    7 zeros with their exponential phase more."""
+    points = np.array(zeros, dtype=float) * np.pi * (1 + 1e-12)
+    a, b = -0.1, 6 * np.pi * (1 + 1e-6)
+    la, lb = _sine_log(np.array([a, b]))
+    calls = []
+
+    def logf(z):
+        calls.append(np.size(z))
+        return _sine_log(z)
+
+    assert count_zeros_deflated(logf, points, a, b, la, lb) == left
+    if left == 0:
+        assert sum(calls) <= 16
+        assert count_zeros_real(_sine_log, a, b, la=la, lb=lb) == 7  # 0 and 1..6 pi
 
 
 @pytest.mark.parametrize(("real", "pairs", "first"), [
