@@ -125,7 +125,7 @@ def _evaluated(systems: list, xs: list[np.ndarray], eta: np.ndarray) -> list:
 
     A MAGNUS step whose exponent grows by at most MARCH_MAX is marched from its inboard
     end (`_march`, the steps of all systems in one call); every other piece is its scaled
-    basis (`_Basis.at`), the pieces of all systems with as many points together (each
+    basis (`piecewise.PieceBases.at`), the pieces of all systems with as many points together (each
     product the same as alone)."""
     first = systems[0]
     layout, n, r, M = first.layout, first.n, first.r, first.M

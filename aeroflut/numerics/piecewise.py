@@ -63,8 +63,9 @@ from .kernels import (
 )
 
 __all__ = ["CONSTANT", "MAGNUS", "MAGNUS_NODES", "MAGNUS_WEIGHTS", "POINT", "Layout",
-           "Polynomial", "along_span", "exponents", "log_det", "log_det_direct", "magnus6",
-           "carried", "magnus_interpolation", "scaled_systems", "transfer"]
+           "PieceBases", "Polynomial", "ScaledSystem", "along_span", "carried", "exponents",
+           "log_det", "log_det_direct", "magnus6", "magnus_interpolation", "scaled_systems",
+           "transfer"]
 
 #: the Gauss-Legendre nodes of a MAGNUS step, as fractions of the step, and their weights
 #: on [-1, 1]
@@ -118,7 +119,7 @@ class Layout:
     @property
     def band(self) -> tuple[np.ndarray, np.ndarray]:
         """(row, column) in LAPACK band storage of every entry of the scaled basis's
-        matrix G (`_System`), in the order `_banded` lists its blocks (`_band`)."""
+        matrix G (`ScaledSystem`), in the order `_banded` lists its blocks (`_band`)."""
         n, r = self.root.shape
         return _band(n, r, len(self.finite), len(self.tip))
 
@@ -364,7 +365,7 @@ def _bandwidths(n: int, r: int) -> tuple[int, int]:
 
 
 @dataclass
-class _Basis:
+class PieceBases:
     """The finite pieces of one chain in their scaled bases: ``Y(s) = W E(s) c`` on piece
     k, s in [0, 1], every factor of E at most one.
 
@@ -401,7 +402,7 @@ class _Basis:
         return self.V[k] @ (c[:, None] * np.exp(w[:, None] * (s[None, :] - ref[:, None])))
 
 
-def _scaled_pieces(Om: np.ndarray) -> list[_Basis]:
+def _scaled_pieces(Om: np.ndarray) -> list[PieceBases]:
     """The scaled basis of every exponent of a stack (s, M, n, n): eigenvectors where
     trusted (one batched LAPACK call), Schur blocks elsewhere."""
     with np.errstate(all="ignore"):  # exp of the other sign is computed, not used
@@ -422,7 +423,7 @@ def _scaled_pieces(Om: np.ndarray) -> list[_Basis]:
             inboard[q, j], outboard[q, j], logdet_w[q, j], trace_growing[q, j] = (
                 _schur_ends(W, T, n1, n2))
             schur[int(j)] = (W, T, n1, n2)
-        out.append(_Basis(inboard[q], outboard[q], logdet_w[q], trace_growing[q], w[q], V[q],
+        out.append(PieceBases(inboard[q], outboard[q], logdet_w[q], trace_growing[q], w[q], V[q],
                           schur))
     return out
 
@@ -439,10 +440,16 @@ def _schur_ends(W: np.ndarray, T: np.ndarray, n1: int, n2: int):
     return W @ e_in, W @ e_out, complex(logdet(W)), complex(np.trace(T[G, G]))
 
 
-class _System:
-    """The banded matrix G of one chain (module docstring) and its LU factors."""
+class ScaledSystem:
+    """The banded matrix G of one chain (module docstring) and its LU factors.
 
-    def __init__(self, A: np.ndarray, ab: np.ndarray, basis: _Basis, layout: Layout):
+    n, r, M : states, root states, finite pieces;  A : the chain's node matrices;
+    basis : the pieces' `PieceBases` (the unknowns of G are ``[P, c_1, ..., c_M]``);
+    ab, kl, ku : G in LAPACK band storage and its bandwidths;  lu, piv, info : its
+    factors (zgbtrf)
+    """
+
+    def __init__(self, A: np.ndarray, ab: np.ndarray, basis: PieceBases, layout: Layout):
         """A: the node matrices; ab: G in LAPACK band storage (`_banded`)."""
         n, r = layout.root.shape
         self.n, self.r, self.M = n, r, len(layout.finite)
@@ -488,18 +495,18 @@ class _System:
         return x
 
 
-def scaled_systems(A: np.ndarray, layout: Layout) -> list[_System]:
-    """The scaled basis's system `_System` of every chain of a stack of node matrices
+def scaled_systems(A: np.ndarray, layout: Layout) -> list[ScaledSystem]:
+    """The scaled basis's system `ScaledSystem` of every chain of a stack of node matrices
     A (..., n_nodes, n, n) (module docstring), flattened."""
     A = np.asarray(A)
     flat = A.reshape(-1, *A.shape[-3:])
     Om = exponents(flat, layout)
     bases = _scaled_pieces(Om[:, layout.finite])
     ab = _banded(Om, bases, layout)
-    return [_System(flat[q], ab[q], bases[q], layout) for q in range(flat.shape[0])]
+    return [ScaledSystem(flat[q], ab[q], bases[q], layout) for q in range(flat.shape[0])]
 
 
-def _banded(Om: np.ndarray, bases: list[_Basis], layout: Layout) -> np.ndarray:
+def _banded(Om: np.ndarray, bases: list[PieceBases], layout: Layout) -> np.ndarray:
     """The matrices G (s, 2 kl + ku + 1, r + n M) in LAPACK band storage of a stack of
     chains of exponents Om (s, m, n, n) with their scaled bases: continuity at every
     junction through the POINT transfers between the finite pieces, the root states and
