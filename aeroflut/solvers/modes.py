@@ -10,10 +10,12 @@ self-adjoint with a positive semi-definite stiffness, all its zeros are real and
 ``>= 0``, so the winding of ``log det D`` around an interval is the exact number of
 natural frequencies in it. It is counted from zero: below the scan's start
 (`_zeros_below`; a frequency below `RIGID_BODY` of the elastic scale is a rigid-body
-mode, reported at 0 rad/s as a free root rotation's), then over the scan in pieces of
-`COUNT_STEPS` grid steps (`_pieces`: one ellipse over the whole scan aliases). Where a
-piece counts more roots than sign changes it is bisected on counts until every root is
-isolated. None is missed below the reported bound ``omega_max``.
+mode, reported at 0 rad/s as a free root rotation's), then over the scan with its
+sign changes divided out (`roots.count_zeros_deflated`: one flat ellipse, none left
+where they are all the roots), else in pieces of `COUNT_STEPS` grid steps (`_pieces`:
+one ellipse of det D itself over the whole scan aliases); where a piece counts more
+roots than sign changes it is bisected on counts until every root is isolated. None is
+missed below the reported bound ``omega_max``.
 
 Two shortcuts for parametric studies: results are cached by the in-vacuo operator (a sweep
 over aerodynamic data only, sweep angle or density, reuses the modes bit for bit), and
@@ -462,10 +464,16 @@ def _certified(wing: Wing, f, logf, x: np.ndarray, L: np.ndarray,
     """The scan's roots checked by the argument principle: (roots, total, verified).
 
     x [rad/s], L: the scan's grid and ``log det D(x^2)``; roots: its sign changes
-    refined, ascending. (x[0], x[-1]) is counted in pieces (`_pieces`); where a piece
-    counts more roots than sign changes (a close pair or a double root in one grid step)
-    they are isolated on counts (`_isolate`). total: the roots counted (None if a piece
-    is not resolved); verified: every piece resolved and its roots isolated."""
+    refined, ascending. (x[0], x[-1]) is counted with the roots divided out
+    (`roots.count_zeros_deflated`, one contour): none left, they are all. Else it is
+    counted in pieces (`_pieces`); where a piece counts more roots than sign changes (a
+    close pair or a double root in one grid step) they are isolated on counts
+    (`_isolate`). total: the roots counted (None if a piece is not resolved); verified:
+    every piece resolved and its roots isolated."""
+    left = count_zeros_deflated(f, roots, x[0], x[-1], L[0], L[-1], n=DEFLATED_POINTS,
+                                aspect=DEFLATED_ASPECT)
+    if left == 0:
+        return list(roots), len(roots), True
     found = np.asarray(roots, dtype=float)
     out: list[float] = []
     total, verified = 0, True
