@@ -24,8 +24,9 @@ not an error.
 A sweep continues its points (`divergence`'s ``guess``, a predicted lambda_div): the two
 scan points around the prediction are evaluated; where F changes sign between them the
 certificate's count over the ellipse of [0, end] (the same contour as the scan's) is
-taken at once, with the growth fitted through four points (`_continued_root`). A count
-of one proves that this bracket holds the first real root, so the scan would have found
+taken at once, with the growth fitted through four points and the bracket's root
+divided out (`_continued_root`). No zero left proves that this bracket holds the first
+real root, so the scan would have found
 the same bracket: the root, refined from the same bracket and end values, has the same
 bits as the scan's. Any other count, or no sign change, falls back to the scan.
 
@@ -51,7 +52,12 @@ from ..model.operator import Operator
 from ..model.span import operator_factory
 from ..model.wing import Wing
 from ..numerics.determinant import Determinant
-from ..numerics.roots import bracketed_real_roots, first_real_root, real_sign
+from ..numerics.roots import (
+    bracketed_real_roots,
+    count_zeros_deflated,
+    first_real_root,
+    real_sign,
+)
 from .matched import matched_point
 
 #: the standard lambda_div grid (`_lambda_grid`): from GRID_START in steps of GRID_STEP
@@ -312,7 +318,7 @@ def _divergence_at(problem: Problem, lam_max: float, guess: float | None = None
 
     found = None if guess is None else _continued_root(F, lam, guess)
     if found is not None:
-        root, verified, reason = found[0], True, ""
+        root, verified, reason = found, True, ""
     else:
         i, L = _first_sign_change(F, lam)
         if i is None:
@@ -397,11 +403,11 @@ def _continued_root(F, lam: np.ndarray, guess: float):
     (`_bracket_near`): the first interval with a sign change (Fa Fb <= 0) is the
     bracket. The growth ``exp(P)`` is fitted (`_without_growth`) through F at 0, at
     lam[i // 2] and at the bracket's ends, and the zeros of ``G = F / exp(P)`` inside
-    the ellipse of [0, end] (`_contour_end`, as the scan's certificate) are counted
-    (`roots.count_zeros_real`): exactly one proves that no real root lies below the
-    bracket, so the scan's first sign change is this bracket and its root, refined from
-    the same ends (`roots.bracketed_real_roots`), has the same bits. Returns (root,
-    certificate)."""
+    the ellipse of [0, end] (`_contour_end`, as the scan's certificate) are counted with
+    the bracket's root r divided out (`roots.count_zeros_deflated`): none left, r is the
+    one zero there, so no real root lies below the bracket, the scan's first sign change
+    is this bracket and its root, refined from the same ends
+    (`roots.bracketed_real_roots`), has the same bits."""
     found = _bracket_near(F, lam, int(np.searchsorted(lam, guess, side="right")) - 1)
     if found is None:
         return None
@@ -410,11 +416,11 @@ def _continued_root(F, lam: np.ndarray, guess: float):
     pts = np.array([0.0, lam[j // 2], lam[j], lam[j + 1]])
     Lp = np.concatenate([F(pts[:2]), [la, lb]])
     G, LG = _without_growth(F, pts, Lp)
-    cert = first_real_root(G, 0.0, _contour_end(lam, j, r), known=r, samples=(pts, LG),
-                           aspect=CERTIFICATE_ASPECT, max_contours=1)
-    if not cert.verified or cert.root != r or cert.contours != 1:
+    end = _contour_end(lam, j, r)
+    l_end = LG[-1] if end == lam[j + 1] else G(np.array([end]))[0]
+    if count_zeros_deflated(G, [r], 0.0, end, LG[0], l_end, aspect=CERTIFICATE_ASPECT) != 0:
         return None
-    return r, cert
+    return r
 
 
 def divergence_point(problem: Problem, qn: float, lambda_div: float, **fields) -> DivergenceResult:
