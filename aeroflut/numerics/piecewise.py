@@ -423,8 +423,8 @@ def _scaled_pieces(Om: np.ndarray) -> list[PieceBases]:
             inboard[q, j], outboard[q, j], logdet_w[q, j], trace_growing[q, j] = (
                 _schur_ends(W, T, n1, n2))
             schur[int(j)] = (W, T, n1, n2)
-        out.append(PieceBases(inboard[q], outboard[q], logdet_w[q], trace_growing[q], w[q], V[q],
-                          schur))
+        out.append(PieceBases(inboard[q], outboard[q], logdet_w[q], trace_growing[q], w[q],
+                              V[q], schur))
     return out
 
 

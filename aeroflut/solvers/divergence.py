@@ -26,9 +26,9 @@ scan points around the prediction are evaluated; where F changes sign between th
 certificate's count over the ellipse of [0, end] (the same contour as the scan's) is
 taken at once, with the growth fitted through four points and the bracket's root
 divided out (`_continued_root`). No zero left proves that this bracket holds the first
-real root, so the scan would have found
-the same bracket: the root, refined from the same bracket and end values, has the same
-bits as the scan's. Any other count, or no sign change, falls back to the scan.
+real root, so the scan would have found the same bracket: the root, refined from the
+same bracket and end values, has the same bits as the scan's. Any other count, or no
+sign change, falls back to the scan.
 
 The root and its certificate are kept by the determinant's function (`caches.DIVERGENCE`:
 the static operator's bytes, the map lambda -> q_n and the scan points): a point whose F

@@ -340,9 +340,9 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
         return None
 
     # the argument principle on det D with the continued roots divided out (no zero left:
-    # none missed, none taken twice), over one contour from
-    # -omega_low (det D(omega^2) is even in omega: any root near 0 is inside) to just
-    # above the last certified root (the extra roots of a modal basis lie beyond it)
+    # none missed, none taken twice), over one contour from -omega_low (det D(omega^2) is
+    # even in omega: any root near 0 is inside) to just above the last certified root
+    # (the extra roots of a modal basis lie beyond it)
     low, top = _scan_start(wing), w[certified - 1] * (1 + DISTINCT)
     L = det(np.array([low, top]) ** 2)
     left = count_zeros_deflated(lambda z: det(z * z), w, -low, top, L[0], L[1],
