@@ -42,10 +42,11 @@ PHASES = [
     ("aeroflut.solvers.divergence", "_first_sign_change", "divergence: scan"),
     ("aeroflut.solvers.divergence", "bracketed_real_roots", "divergence: solve"),
     ("aeroflut.solvers.divergence", "first_real_root", "divergence: certificate"),
+    ("aeroflut.solvers.divergence", "count_zeros_deflated", "divergence: certificate"),
 ]
 PHASES += [(m, f, p) for m, f, p in [
     ("aeroflut.solvers.flutter.continuation", "continued_crossing", "flutter: continued"),
-    ("aeroflut.solvers.divergence", "continued_root", "divergence: continued"),
+    ("aeroflut.solvers.divergence", "_continued_root", "divergence: continued"),
 ]]
 
 STACK: list[str] = ["other"]
