@@ -368,6 +368,46 @@ def count_zeros_deflated(
                                  aspect=aspect)[0]
 
 
+def count_zeros_even_deflated(
+    logf: Callable[[np.ndarray], np.ndarray],
+    zeros,
+    b: float,
+    *,
+    steps: int = 4,
+    aspect: float = 0.25,
+) -> int | None:
+    """`count_zeros_deflated` for an f that is also even (``f(-z) = f(z)``, so real on the
+    imaginary axis too), around (-b, b), the real points ``zeros`` divided out with their
+    mirror images: the winding of ``f(z) / prod_i (z^2 - zeros_i^2)`` around the ellipse
+    ``b cos t + i (aspect b) sin t``, four times the phase change along its quarter from
+    b to ``i aspect b`` (t from 0 to pi/2, ``steps`` first intervals: the other three
+    quarters are its mirror images). Both ends of the quarter are f's own evaluations.
+    The zeros of f inside less twice the points inside: even (a zero left out counts +2,
+    a point taken twice -2, a double zero at 0 +2); None where it is not resolved."""
+    zeros = np.asarray(zeros, dtype=float)
+
+    def deflated(z):
+        z = np.asarray(z, dtype=complex)
+        return (np.asarray(logf(z), dtype=complex)
+                - np.sum(np.log(z[..., None] ** 2 - zeros ** 2), axis=-1))
+
+    t = np.linspace(0.0, np.pi / 2, steps + 1)
+    c, r = np.array([0.0]), np.array([float(b)])
+    L = deflated(_ellipse(c[0], r[0], aspect, t))
+    if not np.all(np.isfinite(L.real)):  # a zero at an end: on the contour
+        return None
+    turn = _phase_changes(deflated, c, r, aspect, t, L[None], COUNT_POINTS_MAX,
+                          np.pi / 4)[0]
+    if turn is None:
+        return None
+    half_turns = turn / np.pi  # an integer: f is real at both ends
+    count = int(round(half_turns))
+    same_sign = real_sign(L[:1]) * real_sign(L[-1:]) > 0
+    if abs(half_turns - count) >= 0.25 or (count % 2 == 0) != bool(same_sign[0]):
+        return None
+    return 2 * count
+
+
 def _phase_changes(logf, c: np.ndarray, r: np.ndarray, aspect: float, t: np.ndarray,
                    L: np.ndarray, n_max: int, log_step: float | None) -> list[float | None]:
     """The total change of arg f along each path ``_ellipse(c[k], r[k], aspect, t)``

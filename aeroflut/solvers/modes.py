@@ -23,10 +23,12 @@ over aerodynamic data only, sweep angle or density, reuses the modes bit for bit
 batched secant from each guess; it is accepted only if every root converges, the roots
 stay distinct and in order, none moved by more than `GUESS_MOVE`, and the argument
 principle finds no zero of ``det D`` left once the continued roots are divided out
-(`roots.count_zeros_deflated`: one flat contour from ``-omega`` near zero, det D being
-even in omega, to just above the last certified root: a root skipped leaves +1, one
-taken twice -1), else the full scan runs: a continued result is certified as a scanned
-one, as many roots below its highest certified one as it continued.
+(`roots.count_zeros_even_deflated`: det D(omega^2) is even in omega, so a quarter of a
+flat ellipse around (-omega, omega), omega just above the last certified root, gives the
+count, the roots divided out with their mirror images; a root skipped leaves +2, one
+taken twice -2, a rigid-body zero at 0 +2), else the full scan runs: a continued result
+is certified as a scanned one, as many roots below its highest certified one as it
+continued.
 Sweeps continue only from a neighbour whose in-vacuo operator is within
 `CONTINUE_CHANGE`.
 """
@@ -51,6 +53,7 @@ from ..numerics.roots import (
     bracketed_real_roots,
     count_zeros,
     count_zeros_deflated,
+    count_zeros_even_deflated,
     count_zeros_real,
     count_zeros_real_many,
     real_sign,
@@ -90,9 +93,10 @@ SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
 #: continued roots closer than this (relative) are one root taken twice; the count of a
 #: continuation ends this far above the last certified root [-]
 DISTINCT = 1e-6
-#: the count of a continuation (`roots.count_zeros_deflated`): its first points on the
-#: upper half of a flat ellipse [-]
-DEFLATED_POINTS, DEFLATED_ASPECT = 8, 0.25
+#: the deflated counts (`roots.count_zeros_deflated`, `count_zeros_even_deflated`): the
+#: first points of a scan's on the upper half of a flat ellipse, the first intervals of a
+#: continuation's on its quarter, and the ellipse's aspect [-]
+DEFLATED_POINTS, DEFLATED_STEPS, DEFLATED_ASPECT = 8, 4, 0.25
 #: a bracket of `_isolate` narrower than this (relative) holds a multiple root; the
 #: minimum of |det D| is located to a tenth of it [-]
 MULTIPLE_ROOT = 1e-12
@@ -339,14 +343,13 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
     if not ok:
         return None
 
-    # the argument principle on det D with the continued roots divided out (no zero left:
-    # none missed, none taken twice), over one contour from -omega_low (det D(omega^2) is
-    # even in omega: any root near 0 is inside) to just above the last certified root
-    # (the extra roots of a modal basis lie beyond it)
-    low, top = _scan_start(wing), w[certified - 1] * (1 + DISTINCT)
-    L = det(np.array([low, top]) ** 2)
-    left = count_zeros_deflated(lambda z: det(z * z), w, -low, top, L[0], L[1],
-                                n=DEFLATED_POINTS, aspect=DEFLATED_ASPECT)
+    # the argument principle on det D(omega^2), even in omega, with the continued roots
+    # and their mirror images divided out (no zero left: none missed, none taken twice,
+    # no rigid-body zero at 0), around (-top, top), top just above the last certified
+    # root (the extra roots of a modal basis lie beyond it)
+    top = w[certified - 1] * (1 + DISTINCT)
+    left = count_zeros_even_deflated(lambda z: det(z * z), w, top, steps=DEFLATED_STEPS,
+                                     aspect=DEFLATED_ASPECT)
     if left != 0:
         return None
     return ModesResult(frequencies=tuple(float(x) for x in w), omega_h=wing.omega_h,

@@ -12,6 +12,7 @@ from aeroflut.numerics.roots import (
     bracketed_real_roots,
     count_zeros,
     count_zeros_deflated,
+    count_zeros_even_deflated,
     count_zeros_real,
     first_real_root,
     real_sign,
@@ -109,6 +110,31 @@ def test_the_deflated_count_sees_what_is_left_out_or_taken_twice(zeros, left):
     if left == 0:
         assert sum(calls) <= 16
         assert count_zeros_real(_sine_log, a, b, la=la, lb=lb) == 7  # 0 and 1..6 pi
+
+
+@pytest.mark.parametrize(("zeros", "double_zero_at_0", "left"), [
+    ((0, 1, 2, 3, 4, 5), False, 0),     # every positive zero divided out: none left
+    ((0, 1, 3, 4, 5), False, 2),        # one left out (and its mirror image)
+    ((0, 1, 2, 2, 3, 4, 5), False, -2),  # one taken twice
+    ((0, 1, 2, 3, 4, 5, 6, 7), False, 0),  # points beyond the contour change nothing
+    ((0, 1, 2, 3, 4, 5), True, 2),      # a double zero at 0 (a rigid-body mode) is left
+])
+def test_the_even_deflated_count_sees_what_is_left(zeros, double_zero_at_0, left):
+    """The zeros of the even ``z^2k cos z`` (zeros at (j + 1/2) pi) in the ellipse around
+    (-b, b), b just above the sixth positive zero, less the given points and their
+    mirror images, from a quarter of the contour: a few evaluations."""
+    points = (np.array(zeros, dtype=float) + 0.5) * np.pi * (1 + 1e-12)
+    b = 5.5 * np.pi * (1 + 1e-6)
+    calls = []
+
+    def logf(z):
+        calls.append(np.size(z))
+        z = np.asarray(z, dtype=complex)
+        return np.log(np.cos(z)) + (2 * np.log(z) if double_zero_at_0 else 0)
+
+    assert count_zeros_even_deflated(logf, points, b) == left
+    if left == 0:
+        assert sum(calls) <= 16
 
 
 @pytest.mark.parametrize(("real", "pairs", "first"), [
