@@ -33,6 +33,7 @@ PHASES = [
     ("aeroflut.solvers.modes", "_scanned", "modes: scanned"),
     ("aeroflut.solvers.modes", "_pieces", "modes: counted"),
     ("aeroflut.solvers.modes", "count_zeros_deflated", "modes: counted"),
+    ("aeroflut.solvers.modes", "count_zeros_even_deflated", "modes: counted"),
     ("aeroflut.solvers.flutter.modal_search", "newton_crossing", "flutter: crossing Newton"),
     ("aeroflut.solvers.flutter.modal_search", "polish", "flutter: polish"),
     ("aeroflut.solvers.flutter.modal_search", "_modal_checks", "flutter: checks"),

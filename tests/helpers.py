@@ -215,3 +215,19 @@ def random_chain(seed: int, n: int = 6, scale: float = 0.7, stiff: float = 0.0):
     if stiff:  # a boundary layer in the first piece: e^(+-stiff)
         A[:, 0] += np.diag(stiff * np.repeat([1.0, -1.0], n // 2))
     return A, layout
+
+
+def log_f(real=(), pairs=(), growth=0.0):
+    """log of ``exp(growth z^2) prod (z - r) prod (z - p)(z - conj p)`` [-]."""
+
+    def logf(z):
+        z = np.asarray(z, dtype=complex)
+        out = growth * z * z
+        with np.errstate(divide="ignore"):  # log 0 = -inf: a point exactly on a zero
+            for r in real:
+                out = out + np.log(z - r)
+            for p in pairs:
+                out = out + np.log(z - p) + np.log(z - np.conj(p))
+        return out
+
+    return logf

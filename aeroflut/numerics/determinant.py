@@ -340,7 +340,7 @@ def _log_det_direct(A: np.ndarray, n_disp: int, stiff: tuple[int, int] | None) -
 
 
 def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n_disp: int,
-               *, rtol: float, index: np.ndarray | None = None, maxiter: int = 30,
+               *, rtol: float | np.ndarray, index: np.ndarray | None = None, maxiter: int = 30,
                squared: bool = False, layout=None, stiff: tuple[int, int] | None = None,
                count: Evaluations | None = None):
     """Roots p of ``det D(A0 + p A1[index]) = 0`` from the starting pairs (p0, p1): the
@@ -356,6 +356,7 @@ def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n
     stiff : the (displacement, force) indices of a pair that may be stiff, or None (a
         uniform operator only)
     count : the `Evaluations` of the solve (every evaluation, compiled or not)
+    rtol : the secant's relative tolerance (its last step), one or one per root
     Returns (roots, converged).
     """
     A1 = np.asarray(A1)
@@ -385,7 +386,8 @@ def secant_det(A0: np.ndarray, A1: np.ndarray, p0: np.ndarray, p1: np.ndarray, n
         def grown(p, i):
             return logf(p, redo[i])
 
-        p[redo], conv[redo] = secant_log_batch(grown, p0[redo], p1[redo], rtol=rtol,
+        tol = np.broadcast_to(np.asarray(rtol, dtype=float), p0.shape)[redo]
+        p[redo], conv[redo] = secant_log_batch(grown, p0[redo], p1[redo], rtol=tol,
                                                maxiter=maxiter, indexed=True)
     return p, conv
 

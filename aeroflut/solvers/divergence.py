@@ -51,13 +51,9 @@ from ..model.atmosphere import equivalent_airspeed
 from ..model.operator import Operator
 from ..model.span import operator_factory
 from ..model.wing import Wing
+from ..numerics.counts import count_zeros_deflated, real_sign
 from ..numerics.determinant import Determinant
-from ..numerics.roots import (
-    bracketed_real_roots,
-    count_zeros_deflated,
-    first_real_root,
-    real_sign,
-)
+from ..numerics.roots import bracketed_real_roots, first_real_root
 from .matched import matched_point
 
 #: the standard lambda_div grid (`_lambda_grid`): from GRID_START in steps of GRID_STEP
@@ -404,7 +400,7 @@ def _continued_root(F, lam: np.ndarray, guess: float):
     bracket. The growth ``exp(P)`` is fitted (`_without_growth`) through F at 0, at
     lam[i // 2] and at the bracket's ends, and the zeros of ``G = F / exp(P)`` inside
     the ellipse of [0, end] (`_contour_end`, as the scan's certificate) are counted with
-    the bracket's root r divided out (`roots.count_zeros_deflated`): none left, r is the
+    the bracket's root r divided out (`counts.count_zeros_deflated`): none left, r is the
     one zero there, so no real root lies below the bracket, the scan's first sign change
     is this bracket and its root, refined from the same ends
     (`roots.bracketed_real_roots`), has the same bits."""

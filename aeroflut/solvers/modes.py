@@ -11,7 +11,7 @@ self-adjoint with a positive semi-definite stiffness, all its zeros are real and
 natural frequencies in it. It is counted from zero: below the scan's start
 (`_zeros_below`; a frequency below `RIGID_BODY` of the elastic scale is a rigid-body
 mode, reported at 0 rad/s as a free root rotation's), then over the scan with its
-sign changes divided out (`roots.count_zeros_deflated`: one flat ellipse, none left
+sign changes divided out (`counts.count_zeros_deflated`: one flat ellipse, none left
 where they are all the roots), else in pieces of `COUNT_STEPS` grid steps (`_pieces`:
 one ellipse of det D itself over the whole scan aliases); where a piece counts more
 roots than sign changes it is bisected on counts until every root is isolated. None is
@@ -23,7 +23,7 @@ over aerodynamic data only, sweep angle or density, reuses the modes bit for bit
 batched secant from each guess; it is accepted only if every root converges, the roots
 stay distinct and in order, none moved by more than `GUESS_MOVE`, and the argument
 principle finds no zero of ``det D`` left once the continued roots are divided out
-(`roots.count_zeros_even_deflated`: det D(omega^2) is even in omega, so a quarter of a
+(`counts.count_zeros_even_deflated`: det D(omega^2) is even in omega, so a quarter of a
 flat ellipse around (-omega, omega), omega just above the last certified root, gives the
 count, the roots divided out with their mirror images; a root skipped leaves +2, one
 taken twice -2, a rigid-body zero at 0 +2), else the full scan runs: a continued result
@@ -46,11 +46,7 @@ from ..io.quantities import with_units
 from ..model.operator import Operator
 from ..model.span import operator_factory
 from ..model.wing import PROBE_MODES, Wing, bending_frequency, torsion_frequency
-from ..numerics.determinant import Determinant, null_solution, secant_det
-from ..numerics.roots import (
-    SPLIT,
-    bracketed_real_root,
-    bracketed_real_roots,
+from ..numerics.counts import (
     count_zeros,
     count_zeros_deflated,
     count_zeros_even_deflated,
@@ -58,6 +54,8 @@ from ..numerics.roots import (
     count_zeros_real_many,
     real_sign,
 )
+from ..numerics.determinant import Determinant, null_solution, secant_det
+from ..numerics.roots import SPLIT, bracketed_real_root, bracketed_real_roots
 
 #: grid points per smallest uncoupled frequency spacing
 POINTS_PER_SPACING = 24
@@ -90,13 +88,18 @@ GUESS_MOVE = 0.1
 CONTINUE_CHANGE = 0.05
 #: the continuation's secant: second start (relative offset) and tolerance [-]
 SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
+#: the secant's tolerance for the extra roots of a modal basis, which need no certified
+#: accuracy: it mostly stops after its first step, which leaves them within ~1e-8 (5e-9
+#: at most on the bench's sweeps; the step's error is about the product of its starts')
+#: instead of one evaluation more each for 1e-10 [-]
+EXTRA_RTOL = 1e-6
 #: continued roots closer than this (relative) are one root taken twice; the count of a
 #: continuation ends this far above the last certified root [-]
 DISTINCT = 1e-6
-#: the deflated counts (`roots.count_zeros_deflated`, `count_zeros_even_deflated`): the
+#: the deflated counts (`counts.count_zeros_deflated`, `count_zeros_even_deflated`): the
 #: first points of a scan's on the upper half of a flat ellipse, the first intervals of a
 #: continuation's on its quarter, and the ellipse's aspect [-]
-DEFLATED_POINTS, DEFLATED_STEPS, DEFLATED_ASPECT = 8, 4, 0.25
+DEFLATED_POINTS, DEFLATED_STEPS, DEFLATED_ASPECT = 8, 3, 0.25
 #: a bracket of `_isolate` narrower than this (relative) holds a multiple root; the
 #: minimum of |det D| is located to a tenth of it [-]
 MULTIPLE_ROOT = 1e-12
@@ -334,8 +337,9 @@ def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
     # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
     # iterates only gain rounding-level imaginary parts from the log's phase
     op = det.op
+    rtol = np.where(np.arange(len(guess)) < certified, SECANT_RTOL, EXTRA_RTOL)
     w, conv = secant_det(op.A0, op.A1, guess, guess * (1 + SECANT_OFFSET), op.n_disp,
-                         rtol=SECANT_RTOL, squared=True, layout=op.layout, stiff=op.stiff,
+                         rtol=rtol, squared=True, layout=op.layout, stiff=op.stiff,
                          count=det.count)
     w = w.real
     ok = (np.all(conv) and np.all(w > 0) and np.all(np.diff(w) > DISTINCT * w[1:])
@@ -468,7 +472,7 @@ def _certified(wing: Wing, f, logf, x: np.ndarray, L: np.ndarray,
 
     x [rad/s], L: the scan's grid and ``log det D(x^2)``; roots: its sign changes
     refined, ascending. (x[0], x[-1]) is counted with the roots divided out
-    (`roots.count_zeros_deflated`, one contour): none left, they are all. Else it is
+    (`counts.count_zeros_deflated`, one contour): none left, they are all. Else it is
     counted in pieces (`_pieces`); where a piece counts more roots than sign changes (a
     close pair or a double root in one grid step) they are isolated on counts
     (`_isolate`). total: the roots counted (None if a piece is not resolved); verified:

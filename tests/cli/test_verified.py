@@ -65,6 +65,8 @@ def uncertified_divergence(monkeypatch):
 
     aeroflut.clear_caches()  # no root certified before the patch is taken from the cache
     monkeypatch.setattr(divergence_module, "first_real_root", uncertified)
+    # a continued root's contour unresolved too: it falls back to the scan's
+    monkeypatch.setattr(divergence_module, "count_zeros_deflated", lambda *a, **kw: None)
     yield
     aeroflut.clear_caches()
 

@@ -238,9 +238,10 @@ def test_the_count_costs_no_more_than_one_ellipse(goland):
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
 def test_a_modal_basis_counts_only_its_branches_modes(config):
     """``certified=6`` of 9 modes (the modal search's basis: MODAL_EXTRA more modes than
-    branches) gives the frequencies of the count over all nine, scanned or continued,
-    each certified for the lowest six, for fewer evaluations; a guess that skips two
-    roots below the sixth is still refused."""
+    branches) gives the frequencies of the count over all nine, scanned or continued
+    (the continued extra three to `modes.EXTRA_RTOL`'s accuracy), each certified for the
+    lowest six, for fewer evaluations; a guess that skips two roots below the sixth is
+    still refused."""
     wing, guess, cold, warm = cold_and_continued(ROOT / "configs" / config,
                                                  "inertia.cg_offset", 0.2, 0.202, 9)
     aeroflut.clear_caches()
@@ -250,8 +251,10 @@ def test_a_modal_basis_counts_only_its_branches_modes(config):
     assert cold.certified == warm.certified == 9
     for full, part in ((cold, cold6), (warm, warm6)):
         assert part.verified and part.certified == 6
-        assert part.frequencies == full.frequencies
+        assert part.frequencies[:6] == full.frequencies[:6]
+        assert np.allclose(part.frequencies, full.frequencies, rtol=1e-7, atol=0)
         assert part.n_det < full.n_det
+    assert cold6.frequencies == cold.frequencies  # a scan's sign changes, refined alike
     aeroflut.clear_caches()
     skipped = np.array(guess)[[0, 1, 4, 5, 6, 7, 8]]  # modes 3 and 4 left out
     res = aeroflut.natural_frequencies(wing, 7, guess=skipped, certified=6)

@@ -13,8 +13,8 @@ import pytest
 import aeroflut
 from aeroflut.numerics import determinant
 from aeroflut.numerics import piecewise as pw
+from aeroflut.numerics.counts import count_zeros
 from aeroflut.numerics.determinant import log_det, secant_det
-from aeroflut.numerics.roots import count_zeros
 from aeroflut.solvers.flutter import FlutterProblem
 from tests.helpers import CONFIGS, clamped_layout, random_chain
 

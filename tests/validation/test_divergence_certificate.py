@@ -14,8 +14,8 @@ import pytest
 from scipy.optimize import brentq
 
 import aeroflut
+from aeroflut.numerics.counts import real_sign
 from aeroflut.numerics.determinant import Determinant
-from aeroflut.numerics.roots import real_sign
 from aeroflut.solvers.divergence import _first_sign_change, _qn_from_lambda, static_operator
 from tests.helpers import CONFIGS
 

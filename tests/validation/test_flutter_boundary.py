@@ -109,6 +109,8 @@ def test_not_cleared_when_a_point_is_not_certified(tmp_path, goland_raw, monkeyp
     clear_caches()  # no root certified before the patch is taken from the cache
     monkeypatch.setattr(divergence_module, "first_real_root", lambda *a, **kw: FirstRealRoot(
         real(*a, **kw).root, False, "contour unresolved (test)"))
+    # a continued root's contour unresolved too: it falls back to the scan's
+    monkeypatch.setattr(divergence_module, "count_zeros_deflated", lambda *a, **kw: None)
     res = flutter_boundary(goland_raw, ALTITUDES[:3], tmp_path / "c.csv",
                            DiveLine(eas=V_D, mach=0.5), jobs=1, progress=False)
     assert res.cleared is None and res.verdict.startswith("NOT CERTIFIED")

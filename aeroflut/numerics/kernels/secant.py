@@ -23,7 +23,8 @@ def _secant_expm(A0, A1, index, p0, p1, nd, kinds, root, tip, B, theta, rtol, ma
                  growth_max, squared, chain, i, j, stiff_min, split_iter, split_rtol, C,
                  degree):
     """`roots.secant_log_batch` on the direct ``log det D(A0 + p A1[index[q]])`` for each
-    root q, from p0[q], p1[q], with the same iterates: of the uniform cantilever
+    root q, from p0[q], p1[q], to its tolerance rtol[q], with the same iterates: of the
+    uniform cantilever
     (``Phi_ff`` of the one matrix A0[0] + p A1[., 0]) or, with ``chain``, of the chain of
     node matrices (M, n, n) of `chain_logdet`. ``squared``: the operator is real and its
     parameter is ``Re(x^2)`` of the iterate x (natural frequencies omega: real
@@ -75,7 +76,7 @@ def _secant_expm(A0, A1, index, p0, p1, nd, kinds, root, tip, B, theta, rtol, ma
                 res = P1
                 break
             res = P2
-            if abs(P2 - P1) <= rtol * abs(P2):
+            if abs(P2 - P1) <= rtol[q] * abs(P2):
                 st = 1
                 break
             P0, L0, P1 = P1, L1, P2
@@ -91,11 +92,12 @@ def _secant_expm(A0, A1, index, p0, p1, nd, kinds, root, tip, B, theta, rtol, ma
     return out, status, n_eval
 
 
-def secant_expm(A0, A1, index, p0, p1, n_disp: int, rtol: float, maxiter: int,
+def secant_expm(A0, A1, index, p0, p1, n_disp: int, rtol, maxiter: int,
                 growth_max: float, squared: bool = False, chain=None,
                 stiff: tuple = NO_PAIR, polynomial=None):
     """Compiled `roots.secant_log_batch` on the direct determinant of ``A0 + p
-    A1[index]``: (roots, status, evaluations), see `_secant_expm`. ``chain``: None for
+    A1[index]``: (roots, status, evaluations), see `_secant_expm`; ``rtol``: one relative
+    tolerance, or one per root. ``chain``: None for
     the uniform cantilever (A0 (n, n), A1 (K, n, n)), or (kinds, root, tip) of a chain
     of node matrices (A0 (M, n, n), A1 (K, M, n, n)); ``stiff``: as `log_det_expm`;
     ``polynomial``: with ``squared`` and a chain, (C, degree) of
@@ -114,6 +116,7 @@ def secant_expm(A0, A1, index, p0, p1, n_disp: int, rtol: float, maxiter: int,
     index = np.ascontiguousarray(index, dtype=np.int64)
     p0 = np.ascontiguousarray(p0, dtype=np.complex128)
     p1 = np.ascontiguousarray(p1, dtype=np.complex128)
+    rtol = np.ascontiguousarray(np.broadcast_to(np.asarray(rtol, dtype=float), p0.shape))
     n = A0.shape[-1]
     if polynomial is None:
         C, degree = np.zeros((0, 1, 1, n, n)), np.zeros(1, dtype=np.int64)
