@@ -8,5 +8,6 @@
     piecewise    the exact determinant of a chain of pieces (span-varying wings)
     chain_solutions  a chain's solutions along the span: mode shapes, forced solutions
     stiff        the stiff warping pair split off exactly (Chang's decoupling)
-    roots        root finders and zero counts on log-determinants
+    roots        root finders on log-determinants
+    counts       zero counts by the argument principle (plain, deflated, even)
 """

@@ -1,6 +1,6 @@
 """Zero counts by the argument principle for functions known by their logarithm ``L(p) =
-log f(p)`` (docs/theory.md sections 6.1-6.4, docs/numerics.md "Root finders and zero
-counts"): the winding of f along an ellipse from the phase of L, its contour refined
+log f(p)`` (docs/theory.md sections 6.1-6.4, docs/numerics.md "Root finders"): the
+winding of f along an ellipse from the phase of L, its contour refined
 until no step of the phase (or of log |f|) reaches pi/4; for an f real on the real axis
 from the upper half (`count_zeros_real`), for one also even from a quarter, and with
 known zeros divided out (`count_zeros_deflated`, `count_zeros_even_deflated`)."""

@@ -76,8 +76,9 @@ def test_eig_of_a_non_finite_matrix_raises_as_numpy():
 @pytest.mark.parametrize("growth", ["direct", "stiff", "no kernel"])
 def test_compiled_secant_equals_the_python_one(monkeypatch, growth):
     """`determinant.secant_det` (one compiled call) gives the roots, flags and evaluation
-    count of `secant_log_batch` on `log_det_direct`; with GROWTH_MAX lowered, every root
-    is handed to the Python path (as a stiff one is), with the same roots."""
+    count of `secant_log_batch` on `log_det_direct`, each root to its own tolerance; with
+    GROWTH_MAX lowered, every root is handed to the Python path (as a stiff one is), with
+    the same roots."""
     from aeroflut.numerics import determinant, roots
     from aeroflut.numerics.determinant import Evaluations, log_det_direct
     from aeroflut.solvers.flutter.problem import FlutterProblem
@@ -95,8 +96,9 @@ def test_compiled_secant_equals_the_python_one(monkeypatch, growth):
         monkeypatch.setattr(determinant, "GROWTH_MAX", 1e-3)  # every Phi "grows"
     if growth == "no kernel":
         monkeypatch.setattr(determinant, "secant_expm", None)  # numba missing: all in Python
+    rtol = np.where(np.arange(g.size) % 3 == 0, 1e-6, 1e-10)  # a loose one per k
     evaluations = Evaluations()
-    p, conv = determinant.secant_det(A0, A1, g, g * (1 + 1e-6 + 1e-6j), nd, rtol=1e-10,
+    p, conv = determinant.secant_det(A0, A1, g, g * (1 + 1e-6 + 1e-6j), nd, rtol=rtol,
                                      index=index, count=evaluations)
     n = evaluations.n
     count = [0]
@@ -105,7 +107,7 @@ def test_compiled_secant_equals_the_python_one(monkeypatch, growth):
         count[0] += q.size
         return log_det_direct(A0 + q[:, None, None] * A1[index[i]], nd)
 
-    p_ref, conv_ref = roots.secant_log_batch(logf, g, g * (1 + 1e-6 + 1e-6j), rtol=1e-10,
+    p_ref, conv_ref = roots.secant_log_batch(logf, g, g * (1 + 1e-6 + 1e-6j), rtol=rtol,
                                              indexed=True)
     assert conv.all() and np.array_equal(conv, conv_ref)
     assert np.abs(p / p_ref - 1).max() < 1e-12
@@ -113,6 +115,9 @@ def test_compiled_secant_equals_the_python_one(monkeypatch, growth):
         assert n == count[0]
     else:
         assert n > count[0]  # the compiled evaluations before the hand-over count too
+    tight, _ = roots.secant_log_batch(logf, g, g * (1 + 1e-6 + 1e-6j), rtol=1e-10,
+                                      indexed=True)
+    assert np.abs(p_ref / tight - 1).max() < 1e-6  # the loose ones near their roots too
 
 
 def test_compiled_secant_on_natural_frequencies_equals_the_python_one():
