@@ -139,14 +139,8 @@ def count_zeros_deflated(
     (a flat ellipse, aspect 0.25): on the Goland wings 12-14 evaluations over six natural
     frequencies and 21-23 over ten (n = 8 first points), where the determinant's own
     count, in pieces between its roots, took 35-39 over six."""
-    zeros = np.asarray(zeros, dtype=float)
-
-    def deflated(z):
-        z = np.asarray(z, dtype=complex)
-        return np.asarray(logf(z), dtype=complex) - np.sum(np.log(z[..., None] - zeros), axis=-1)
-
-    ends = np.array([a, b], dtype=complex)
-    shift = np.sum(np.log(ends[:, None] - zeros), axis=-1)
+    deflated, factors = _deflated(logf, zeros, even=False)
+    shift = factors(np.array([a, b]))
     return count_zeros_real_many(deflated, [a], [b], [la - shift[0]], [lb - shift[1]], n=n,
                                  aspect=aspect)[0]
 
@@ -170,13 +164,7 @@ def count_zeros_even_deflated(
     a point taken twice -2, a double zero at 0 +2); None where it is not resolved. On the
     natural frequencies of the Goland wings (nine points, b above the sixth) 4-5
     evaluations, where the half ellipse of `count_zeros_deflated` over (0, b) takes 15."""
-    zeros = np.asarray(zeros, dtype=float)
-
-    def deflated(z):
-        z = np.asarray(z, dtype=complex)
-        return (np.asarray(logf(z), dtype=complex)
-                - np.sum(np.log(z[..., None] ** 2 - zeros ** 2), axis=-1))
-
+    deflated, _ = _deflated(logf, zeros, even=True)
     t = np.linspace(0.0, np.pi / 2, steps + 1)
     c, r = np.array([0.0]), np.array([float(b)])
     L = deflated(_ellipse(c[0], r[0], aspect, t))
@@ -192,6 +180,22 @@ def count_zeros_even_deflated(
     if abs(half_turns - count) >= 0.25 or (count % 2 == 0) != bool(same_sign[0]):
         return None
     return 2 * count
+
+
+def _deflated(logf, zeros, *, even: bool):
+    """(deflated, factors): the log of ``f(z) / prod_i (z - zeros_i)`` (``even``:
+    ``prod_i (z^2 - zeros_i^2)``, the mirror images too) and the log of the product
+    alone, at points z."""
+    zeros = np.asarray(zeros, dtype=float)
+
+    def factors(z):
+        z = np.asarray(z, dtype=complex)[..., None]
+        return np.sum(np.log(z * z - zeros * zeros if even else z - zeros), axis=-1)
+
+    def deflated(z):
+        return np.asarray(logf(z), dtype=complex) - factors(z)
+
+    return deflated, factors
 
 
 def _phase_changes(logf, c: np.ndarray, r: np.ndarray, aspect: float, t: np.ndarray,
