@@ -63,7 +63,7 @@ def _laminate(d: dict, path: str) -> clt.Laminate:
 _KINDS = ("beam", "laminate", "shear")
 
 
-def _structure(d: dict, chord: float, semispan: float, x0: float, p: str = "structure"):
+def section_structure(d: dict, chord: float, semispan: float, x0: float, p: str = "structure"):
     """(SectionStiffness, Laminate or None) of a ``structure`` mapping, shared by the
     sections with equal inputs (`caches.STRUCTURES`: the stations of a varying segment
     are the same in every wing of a sweep that changes no structure input)."""
@@ -123,7 +123,7 @@ def section_from(g: dict, structure: dict, inertia: Any, semispan: float,
     chord = checked_number(g, "chord", gp, lo=0, unit="m")
     a = checked_number(g, "elastic_axis", gp, lo=-1, hi=1)
     b = chord / 2
-    stiffness, lam = _structure(structure, chord, semispan, a * b, f"{prefix}structure")
+    stiffness, lam = section_structure(structure, chord, semispan, a * b, f"{prefix}structure")
     mass, x_alpha, i_alpha = _inertia(inertia or {}, lam, b, a * b, f"{prefix}inertia",
                                       massless)
     return {"chord": chord, "elastic_axis": a, "stiffness": stiffness, "mass": mass,
@@ -193,9 +193,16 @@ def _inertia(d: dict, lam: clt.Laminate | None, b: float, x0: float, p: str = "i
         return 0.0, x_alpha, checked_number(d, "pitch_inertia", p, lo=0, lo_open=False,
                                             unit="kg m")
     i_alpha = checked_number(d, "pitch_inertia", p, lo=0, unit="kg m")
+    check_definite_mass(mass, x_alpha, i_alpha, b, p)
+    return mass, x_alpha, i_alpha
+
+
+def check_definite_mass(mass: float, x_alpha: float, i_alpha: float, b: float, p: str) -> None:
+    """A ConfigError on ``{p}.pitch_inertia`` unless the section mass [[m, S_alpha],
+    [S_alpha, I_alpha]] is positive definite: I_alpha > S_alpha^2 / m = m (x_alpha b)^2
+    (m [kg/m] > 0, x_alpha [-], I_alpha [kg m], b [m])."""
     s_alpha = mass * x_alpha * b
     if i_alpha <= s_alpha**2 / mass:
         raise ConfigError(f"{p}.pitch_inertia", i_alpha,
                           f"must exceed m (x_alpha b)^2 = {s_alpha**2 / mass:g} kg m "
                           "(positive definite section mass)")
-    return mass, x_alpha, i_alpha

@@ -4,8 +4,7 @@ any number linear along it as [inboard, outboard]), stores and the root springs.
 from __future__ import annotations
 
 import copy
-from dataclasses import replace
-from functools import partial
+from dataclasses import fields, replace
 from typing import Any
 
 from ..aero.theory import AerodynamicTheory, taking
@@ -16,7 +15,7 @@ from ..limits import (
 )
 from ..model.wing import RootSprings, Segment, Store, Wing
 from .fields import checked_mapping, checked_number
-from .sections import section_from
+from .sections import check_definite_mass, section_from, section_structure
 
 #: the keys a segment may set (the rest is one value for the whole wing)
 _SEGMENT_KEYS = {"length": None, "geometry": {"chord", "elastic_axis"},
@@ -62,8 +61,7 @@ def segments_from(raw: dict, wing: Wing) -> tuple[Segment, ...]:
         varying = _has_pairs(merged) and _at(merged, 0.0) != _at(merged, 1.0)
         out.append(Segment(length=length, inboard=ends[0],
                            outboard=ends[1] if varying else None,
-                           builder=partial(_station, wing, _Interpolation(merged), p)
-                           if varying else None))
+                           builder=_Stations(wing, merged, p) if varying else None))
         total += length
     if abs(total - wing.semispan) > LENGTH_RTOL * wing.semispan:
         raise ConfigError("segments", [s.length for s in out],
@@ -178,10 +176,55 @@ class _Interpolation:
         return plan[1]
 
 
-def _station(wing: Wing, at: _Interpolation, path: str, t: float) -> Wing:
-    """The section at the fraction t of a varying segment (`Segment.builder`; ``at`` the
-    `_interpolation` of its merged inputs)."""
-    return _section_of(wing, at(t), path)
+#: the fields of a beam section (`Wing`) that are its inputs as read: (field, section,
+#: key) of the merged inputs (`_Stations`)
+_INPUT_FIELDS = (("chord", "geometry", "chord"), ("elastic_axis", "geometry", "elastic_axis"),
+                 ("mass", "inertia", "mass"), ("cg_offset", "inertia", "cg_offset"),
+                 ("pitch_inertia", "inertia", "pitch_inertia"),
+                 ("lift_slope", "aero", "lift_slope"),
+                 ("aerodynamic_center", "aero", "aerodynamic_center"))
+
+
+class _Stations:
+    """The section at a fraction t of a varying segment (`Segment.builder`): that of its
+    merged inputs at t (`_Interpolation`), the same bits as `_section_of` gives them.
+
+    A tapered wing's chain asks for about a hundred stations a solve, so a beam
+    segment's stations skip what its ends (its inboard and outboard sections, read by
+    `_section_of`) have checked: every config number's range is an interval, which
+    holds all along a segment where it holds at both ends, and the keys are the same
+    all along. The fields that are inputs as read (`_INPUT_FIELDS`) are taken at t;
+    what the ends do not imply is checked at every station: the stiffness of the
+    structure at t (`sections.section_structure`: a positive definite beam) and a
+    positive definite section mass (`sections.check_definite_mass`). A laminate's
+    inertia comes from its plies: its stations take `_section_of`. A plain object, so
+    that a wing with a varying segment pickles (process pools)."""
+
+    def __init__(self, wing: Wing, merged: dict, path: str):
+        self.wing, self.path = wing, path
+        self.at = _Interpolation(merged)
+        self.beam = merged["structure"].get("laminate") is None
+        self.structure = _Interpolation(merged["structure"])
+        given = [(name, merged[part][key]) for name, part, key in _INPUT_FIELDS
+                 if key in merged[part]]
+        self.pairs = [(name, *v) for name, v in given if _is_pair(v)]
+        # the Wing's fields but those of the pairs: the wing's, the section's constants
+        self.fields = {f.name: getattr(wing, f.name) for f in fields(wing)}
+        self.fields.update(lift_slope=None, aerodynamic_center=None)
+        self.fields.update((name, float(v)) for name, v in given if not _is_pair(v))
+
+    def __call__(self, t: float) -> Wing:
+        if not self.beam:
+            return _section_of(self.wing, self.at(t), self.path)
+        own = {**self.fields, **{name: float(_lerp(a, b, t)) for name, a, b in self.pairs}}
+        chord, a, mass = own["chord"], own["elastic_axis"], own["mass"]
+        b = chord / 2
+        own["stiffness"] = section_structure(self.structure(t), chord, self.wing.semispan,
+                                             a * b, f"{self.path}.structure")[0]
+        if mass != 0:
+            check_definite_mass(mass, own["cg_offset"], own["pitch_inertia"], b,
+                                f"{self.path}.inertia")
+        return Wing(**own)
 
 
 def _section_of(wing: Wing, d: dict, path: str) -> Wing:

@@ -162,3 +162,59 @@ def test_uniform_wing_takes_todays_path(goland):
     clamped = aeroflut.wing_from_dict(raw).wing
     assert clamped.uniform and clamped.root is None
     assert np.array_equal(modal_operator(clamped).A0, modal_operator(goland.wing).A0)
+
+
+#: a beam segment with every input it may vary as a pair (shear data, coupling K, warping
+#: stiffness, strip aerodynamics), one pair of two equal values and a massless end
+VARYING_BEAM = {
+    "length": 6.096,
+    "geometry": {"chord": [2.4, 1.2], "elastic_axis": [-0.34, -0.2]},
+    "structure": {"warping": "restrained",
+                  "beam": {"EI": [1.3e7, 6.5e6], "GJ": [1.3e6, 6.6e5], "K": [2e5, -1e5],
+                           "EGamma": [1.1e6, 4e5]},
+                  "shear": {"R": [100.0, 30], "thickness_ratio": [0.2, 0.15]}},
+    "inertia": {"mass": [47.6, 0.0], "cg_offset": [0.2, 0.2], "pitch_inertia": [11.5, 5.8]},
+    "aero": {"lift_slope": [6.0, 5.0], "aerodynamic_center": [-0.5, -0.45]},
+}
+
+
+@pytest.mark.parametrize("segment", [VARYING_BEAM, {
+    "length": 6.096, "geometry": {"chord": [2.4384, 1.2192]},
+    "structure": {"beam": {"EI": [1.302667e7, 6.513333e6], "GJ": [1.316e6, 6.58e5]}},
+    "inertia": {"mass": [47.61333, 23.80667], "pitch_inertia": [11.52, 5.76]}}])
+def test_the_stations_of_a_beam_segment_are_those_of_its_inputs(goland_raw, segment):
+    """A beam segment's stations skip the checks its ends imply: every field the same
+    bits as the section read from its inputs interpolated at t, as a config's."""
+    from dataclasses import fields
+
+    from aeroflut.io.segments import _section_of
+
+    raw = copy.deepcopy(goland_raw)
+    raw["structure"]["warping"] = segment["structure"].get("warping", "free")
+    raw["segments"] = [{k: v for k, v in segment.items()} | {
+        "structure": {k: v for k, v in segment["structure"].items() if k != "warping"}}]
+    (seg,) = aeroflut.wing_from_dict(raw).wing.segments
+    stations = seg.builder
+    assert stations.beam
+    for t in (0.0, 1e-3, 0.1127, 0.5, 0.8873, 1.0):
+        fast, read = seg.section(t), _section_of(stations.wing, stations.at(t), stations.path)
+        for f in fields(fast):
+            a, b = getattr(fast, f.name), getattr(read, f.name)
+            if f.name == "stiffness":
+                assert np.array_equal(a.matrix(), b.matrix()) and a.restrained == b.restrained
+            else:
+                assert a == b or a is b, (t, f.name, a, b)
+
+
+def test_a_station_that_is_not_positive_definite_is_refused(goland_raw):
+    """Both ends positive definite, the section mass in between not (m x_alpha^2 b^2
+    rises above I_alpha): the wing is refused as it is read (its totals integrate the
+    stations), naming the key."""
+    raw = copy.deepcopy(goland_raw)
+    raw["segments"] = [{"length": 6.096, "geometry": {"chord": 2.0},
+                        "inertia": {"mass": [10.0, 1.0], "cg_offset": [0.1, 1.0],
+                                    "pitch_inertia": [0.2, 1.1]}}]
+    err = _error(raw)
+    assert err.key == "segments.0.inertia.pitch_inertia" and "positive definite" in str(err)
+    raw["segments"][0]["inertia"]["pitch_inertia"] = [1.0, 3.0]  # definite all along
+    assert aeroflut.wing_from_dict(raw).wing.segments[0].section(0.5).pitch_inertia == 2.0
