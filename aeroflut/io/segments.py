@@ -8,6 +8,7 @@ from dataclasses import fields, replace
 from typing import Any
 
 from ..aero.theory import AerodynamicTheory, taking
+from ..caches import STRUCTURES
 from ..errors import ConfigError
 from ..limits import (
     MAX_SEGMENTS,
@@ -205,6 +206,7 @@ class _Stations:
         self.at = _Interpolation(merged)
         self.beam = merged["structure"].get("laminate") is None
         self.structure = _Interpolation(merged["structure"])
+        self.structure_inputs = repr(merged["structure"])
         given = [(name, merged[part][key]) for name, part, key in _INPUT_FIELDS
                  if key in merged[part]]
         self.pairs = [(name, *v) for name, v in given if _is_pair(v)]
@@ -219,8 +221,13 @@ class _Stations:
         own = {**self.fields, **{name: float(_lerp(a, b, t)) for name, a, b in self.pairs}}
         chord, a, mass = own["chord"], own["elastic_axis"], own["mass"]
         b = chord / 2
-        own["stiffness"] = section_structure(self.structure(t), chord, self.wing.semispan,
-                                             a * b, f"{self.path}.structure")[0]
+        # the stiffness by a key cheaper than the mapping's at t: its inputs and t
+        key = (self.structure_inputs, t, chord, self.wing.semispan, a * b)
+        own["stiffness"] = STRUCTURES.get(key)
+        if own["stiffness"] is None:
+            own["stiffness"] = section_structure(self.structure(t), chord, self.wing.semispan,
+                                                 a * b, f"{self.path}.structure")[0]
+            STRUCTURES.put(key, own["stiffness"])
         if mass != 0:
             check_definite_mass(mass, own["cg_offset"], own["pitch_inertia"], b,
                                 f"{self.path}.inertia")

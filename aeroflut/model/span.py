@@ -313,14 +313,16 @@ def _magnus_nodes(seg, t0: float, t1: float, length: float, N: int,
 
 def _transfer(steps: list[list[Node]], S: np.ndarray, p: float) -> np.ndarray:
     """The in-vacuo transfer of a chain of Magnus steps at ``p = omega^2`` (the probe)."""
-    A = []
-    for step in steps:
-        for node in step:
-            f = node.factory
-            A.append(node.weight * (f.A0 + p * f.p_term(node.mass_rows())))
+    nodes = [node for step in steps for node in step]
+    A0, observe = (np.array([getattr(node.factory, k) for node in nodes])
+                   for k in ("A0", "observe"))
+    rows = np.array([node.mass_rows() for node in nodes])
+    weight = np.array([node.weight for node in nodes])
+    # every factory on the wing's scale has the same E (`operator.OperatorFactory.p_term`)
+    A = weight[:, None, None] * (A0 + p * (nodes[0].factory.E @ rows @ observe))
     layout = Layout(kinds=np.full(len(steps), MAGNUS), ends=np.linspace(0, 1, len(steps) + 1),
                     root=np.eye(len(S)), tip=np.arange(len(S)))
-    return transfer(np.array(A), layout)
+    return transfer(A, layout)
 
 
 def _steps(wing: Wing, seg, t0: float, t1: float, length: float, S: np.ndarray,
