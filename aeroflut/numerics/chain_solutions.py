@@ -34,8 +34,8 @@ from .piecewise import (
     carried,
     expm_stack,
     exponents,
-    magnus6,
     magnus_interpolation,
+    magnus_transfers,
     scaled_systems,
 )
 
@@ -183,5 +183,4 @@ def _march(nodes: np.ndarray, y0: np.ndarray, s: np.ndarray) -> np.ndarray:
     # the weights L[m, g, a] of the step's node a at the sub-step's Gauss node g
     L = magnus_interpolation(s[:, None] * MAGNUS_NODES[None, :])
     sub = s[:, None, None, None] * np.einsum("mga,maij->mgij", L, nodes)
-    Om = magnus6(sub[:, 0], sub[:, 1], sub[:, 2])
-    return np.einsum("mij,mj->mi", expm_stack(Om), y0)
+    return np.einsum("mij,mj->mi", magnus_transfers(sub), y0)

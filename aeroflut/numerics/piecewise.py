@@ -262,6 +262,15 @@ def expm_stack(M: np.ndarray) -> np.ndarray:
     return chain_transfer(M[:, None], np.array([CONSTANT]))
 
 
+def magnus_transfers(nodes: np.ndarray) -> np.ndarray:
+    """``expm(Omega)`` (m, n, n) of a stack of single MAGNUS steps from their node matrices
+    (m, 3, n, n) (`magnus6`), compiled where numba is there (the exponent and its expm in
+    one kernel call)."""
+    if chain_transfer is None:
+        return expm_stack(magnus6(nodes[:, 0], nodes[:, 1], nodes[:, 2]))
+    return chain_transfer(nodes, np.array([MAGNUS]))
+
+
 def carried(Phi: np.ndarray, root: np.ndarray):
     """(inboard (..., m, n, r), X (..., n, r), growth (...)): the root states (n, r)
     carried through the factors Phi (..., m, n, n) of chains, root to tip: the states
