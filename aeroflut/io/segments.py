@@ -193,13 +193,15 @@ class _Stations:
     A tapered wing's chain asks for about a hundred stations a solve, so a beam
     segment's stations skip what its ends (its inboard and outboard sections, read by
     `_section_of`) have checked: every config number's range is an interval, which
-    holds all along a segment where it holds at both ends, and the keys are the same
-    all along. The fields that are inputs as read (`_INPUT_FIELDS`) are taken at t;
-    what the ends do not imply is checked at every station: the stiffness of the
-    structure at t (`sections.section_structure`: a positive definite beam) and a
-    positive definite section mass (`sections.check_definite_mass`). A laminate's
-    inertia comes from its plies: its stations take `_section_of`. A plain object, so
-    that a wing with a varying segment pickles (process pools)."""
+    holds all along a segment where it holds at both ends (but the gap of magnitudes
+    below `limits.MIN_POSITIVE`, which a linear input from a zero end crosses only in
+    a fraction ~1e-30 of the segment), and the keys are the same all along. The fields
+    that are inputs as read (`_INPUT_FIELDS`) are taken at t; what the ends do not
+    imply is checked at every station: the stiffness of the structure at t
+    (`sections.section_structure`: a positive definite beam) and a positive definite
+    section mass (`sections.check_definite_mass`). A laminate's inertia comes from its
+    plies: its stations take `_section_of`. A plain object, so that a wing with a
+    varying segment pickles (process pools)."""
 
     def __init__(self, wing: Wing, merged: dict, path: str):
         self.wing, self.path = wing, path
@@ -220,14 +222,17 @@ class _Stations:
             return _section_of(self.wing, self.at(t), self.path)
         own = {**self.fields, **{name: float(_lerp(a, b, t)) for name, a, b in self.pairs}}
         chord, a, mass = own["chord"], own["elastic_axis"], own["mass"]
+        if mass == 0:  # 0.0, not -0.0, as `sections.section_from` gives it
+            own["mass"] = 0.0
         b = chord / 2
         # the stiffness by a key cheaper than the mapping's at t: its inputs and t
         key = (self.structure_inputs, t, chord, self.wing.semispan, a * b)
-        own["stiffness"] = STRUCTURES.get(key)
-        if own["stiffness"] is None:
-            own["stiffness"] = section_structure(self.structure(t), chord, self.wing.semispan,
-                                                 a * b, f"{self.path}.structure")[0]
-            STRUCTURES.put(key, own["stiffness"])
+        structure = STRUCTURES.get(key)  # (stiffness, None), as `section_structure`'s
+        if structure is None:
+            structure = section_structure(self.structure(t), chord, self.wing.semispan,
+                                          a * b, f"{self.path}.structure")
+            STRUCTURES.put(key, structure)
+        own["stiffness"] = structure[0]
         if mass != 0:
             check_definite_mass(mass, own["cg_offset"], own["pitch_inertia"], b,
                                 f"{self.path}.inertia")

@@ -353,9 +353,11 @@ class Segment:
         return self.outboard is not None
 
     def section(self, t: float) -> Wing:
-        """The section at the fraction t of the segment's length [-]."""
+        """The section at the fraction t of the segment's length [-] (within [0, 1]: a
+        fraction from rounded lengths, a strip piece's end, may pass its end by an ulp,
+        and a linear input would be extrapolated)."""
         if not self.varying:
             return self.inboard
         if self.builder is None:
             raise ModelError("a varying segment needs a builder of its sections")
-        return self.builder(float(t))
+        return self.builder(min(max(float(t), 0.0), 1.0))

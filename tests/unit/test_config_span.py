@@ -218,3 +218,22 @@ def test_a_station_that_is_not_positive_definite_is_refused(goland_raw):
     assert err.key == "segments.0.inertia.pitch_inertia" and "positive definite" in str(err)
     raw["segments"][0]["inertia"]["pitch_inertia"] = [1.0, 3.0]  # definite all along
     assert aeroflut.wing_from_dict(raw).wing.segments[0].section(0.5).pitch_inertia == 2.0
+
+
+def test_a_fraction_an_ulp_past_an_end_is_the_end(goland_raw):
+    """A fraction from rounded lengths (a strip piece's end) may pass 1 by an ulp: the
+    station is the end section, not an extrapolation (a mass falling to 0 at the tip
+    would turn negative); a massless zero is +0.0, as the config's path gives it."""
+    import math
+
+    raw = copy.deepcopy(goland_raw)
+    raw["segments"] = [{"length": 6.096, "geometry": {"chord": [2.4, 1.2]},
+                        "inertia": {"mass": [47.6, 0.0], "pitch_inertia": [11.5, 5.8]}}]
+    (seg,) = aeroflut.wing_from_dict(raw).wing.segments
+    tip = seg.section(np.nextafter(1.0, 2.0))
+    assert tip.mass == 0.0 and tip.chord == seg.outboard.chord
+    assert seg.section(-1e-17).chord == seg.inboard.chord
+    raw["segments"][0]["inertia"] = {"mass": [-0.0, 10.0], "pitch_inertia": [11.5, 5.8]}
+    (seg,) = aeroflut.wing_from_dict(raw).wing.segments
+    assert math.copysign(1.0, seg.section(0.0).mass) == 1.0 == math.copysign(
+        1.0, seg.inboard.mass)
