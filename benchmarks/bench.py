@@ -13,10 +13,10 @@ baseline. Each of these runs cold, as on a fresh process (no cached natural freq
 within chunks of `evaluation.chunk_length` points, each started cold), the points taken
 in order; a case with a ``baseline`` (the
 span-varying wings against the uniform Goland wing, the same sweep) labels its row with
-its time per point over the baseline's, measured in the same run, and the target of that
-ratio. ``sample`` is a Monte Carlo run as `aeroflut sample` makes it
-(`sample.run_sample`: scrambled Sobol, the CSV written, on all cores; the method label
-gives its wall time).
+its time per point over the baseline's, measured in the same run (the passes of all the
+sweeps alternate), and the target of that ratio. ``sample`` is a Monte Carlo run as
+`aeroflut sample` makes it (`sample.run_sample`: scrambled Sobol, the CSV written, on all
+cores; the method label gives its wall time).
 
 * ms/point : median wall time of one solution [ms] (one process: per point per core; for
   a sweep, the median over its points in the fastest of SWEEP_PASSES passes; for a
@@ -103,7 +103,8 @@ class Case:
     sample : for a Monte Carlo run, (``--dist`` texts, full-run samples, short-run samples);
     pk : also time the p-k method at equal accuracy;
     baseline : for a sweep, (name of the case it is compared with, target of the ratio of
-    their times per point [-]): the baseline is measured in the same run, before it
+    their times per point [-]): the baseline is measured in the same run, its passes
+    alternating with the case's (`_sweeps`)
     """
 
     name: str
@@ -280,30 +281,51 @@ def _lifting(case: Case, repeats: int) -> list[dict]:
                  len(wings), statistics.median(times), 0, t_det, nan, t_exact)]
 
 
-def _sweep(case: Case, short: bool) -> list[dict]:
-    """The points of a sweep in order, each as `study.sweep_point` computes it (flutter
-    onset and divergence, continued from the previous point), from a cold start, in
-    SWEEP_PASSES passes: the median time per point of the fastest pass (as `timeit`: the
-    others were disturbed by the machine). The error column is the largest flutter-speed
-    difference to the exact tracking, checked on every tenth point."""
-    key, full, few = case.sweep
-    values = few if short else full
-    wings = [case.problem({key: v}) for v in values]
-    if not short:
-        sweep_point(wings[0])  # warm-up (compilation, imports)
-    medians = []
+def _sweep_pass(wings: list[Problem]) -> tuple[float, list[int], list]:
+    """One cold pass over a sweep's points in order, each as `study.sweep_point` computes
+    it (flutter onset and divergence, continued from the previous point within its
+    chunk): (median time per point [s], n_det of each point, flutter point of each)."""
+    clear_caches()
+    times, dets, points = [], [], []
+    for i, w in enumerate(wings):
+        if i % chunk_length(len(wings)) == 0:  # a chunk starts cold, as in a sweep
+            NEIGHBOUR.reset()
+        t0 = time.perf_counter()
+        fr, dr = sweep_point(w)
+        times.append(time.perf_counter() - t0)
+        dets.append(fr.n_det + dr.n_det)
+        points.append(fr.flutter)
+    return statistics.median(times), dets, points
+
+
+def _sweeps(cases: list[Case], short: bool) -> dict[str, dict]:
+    """The row of each sweep case (by name), from a cold start, in SWEEP_PASSES passes:
+    the median time per point of the fastest pass (as `timeit`: the others were
+    disturbed by the machine). The passes of all the cases alternate (a pass of each,
+    then the next), so that a drift of the machine's speed reaches a case and its
+    baseline alike. The error column is the largest flutter-speed difference to the
+    exact tracking, checked on every tenth point."""
+    wings = {}
+    for case in cases:
+        key, full, few = case.sweep
+        wings[case.name] = [case.problem({key: v}) for v in (few if short else full)]
+        if not short:
+            sweep_point(wings[case.name][0])  # warm-up (compilation, imports)
+    medians: dict[str, list[float]] = {case.name: [] for case in cases}
+    last = {}
     for _ in range(1 if short else SWEEP_PASSES):
-        clear_caches()
-        times, dets, points = [], [], []
-        for i, w in enumerate(wings):
-            if i % chunk_length(len(wings)) == 0:  # a chunk starts cold, as in a sweep
-                NEIGHBOUR.reset()
-            t0 = time.perf_counter()
-            fr, dr = sweep_point(w)
-            times.append(time.perf_counter() - t0)
-            dets.append(fr.n_det + dr.n_det)
-            points.append(fr.flutter)
-        medians.append(statistics.median(times))
+        for case in cases:
+            t, dets, points = _sweep_pass(wings[case.name])
+            medians[case.name].append(t)
+            last[case.name] = dets, points
+    return {case.name: _sweep_row(case, wings[case.name], min(medians[case.name]),
+                                  *last[case.name]) for case in cases}
+
+
+def _sweep_row(case: Case, wings: list[Problem], t_point: float, dets: list[int],
+               points: list) -> dict:
+    """The row of a sweep case from its fastest median per point [s] and a pass's
+    evaluations and flutter points (`_sweeps`)."""
     err, t_exact = 0.0, []
     for w, p in list(zip(wings, points, strict=True))[::10]:
         t0 = time.perf_counter()
@@ -315,9 +337,8 @@ def _sweep(case: Case, short: bool) -> list[dict]:
             err = max(err, abs(p.speed / ref.speed - 1))
     w, f = next((w, p) for w, p in zip(wings, points, strict=True) if p is not None)
     t_det = det_time(w, f.reduced_frequency, f.frequency)
-    t_point = min(medians)
-    return [_row(f"{case.name}, {len(values)} pts", "sweep point", len(values), t_point,
-                 statistics.mean(dets), t_det, err, statistics.median(t_exact))]
+    return _row(f"{case.name}, {len(wings)} pts", "sweep point", len(wings), t_point,
+                statistics.mean(dets), t_det, err, statistics.median(t_exact))
 
 
 def _sample(case: Case, short: bool) -> list[dict]:
@@ -395,9 +416,10 @@ def run(short: bool = False, cases: list[Case] | None = None) -> list[dict]:
         flutter(wing)
         pk_flutter(wing, 2)
     rows: list[dict] = []
+    sweeps = _sweeps([case for case in cases if case.sweep], short)
     per_point: dict[str, float] = {}  # ms/point of each sweep case of this run
     for case in cases:
-        new = (_sweep(case, short) if case.sweep else _sample(case, short) if case.sample
+        new = ([sweeps[case.name]] if case.sweep else _sample(case, short) if case.sample
                else _lifting(case, repeats) if not case.problem().theory.local
                else _single(case, repeats))
         if case.sweep:
