@@ -35,7 +35,7 @@ def section_at(wing: Wing, y: float) -> Wing:
     ends = stations(wing)
     i = int(np.clip(np.searchsorted(ends, y, side="right") - 1, 0, len(wing.segments) - 1))
     seg = wing.segments[i]
-    return seg.section(float(np.clip((y - ends[i]) / seg.length, 0.0, 1.0)))
+    return seg.section((y - ends[i]) / seg.length)  # (clamped to the segment)
 
 
 @dataclass(frozen=True)

@@ -108,13 +108,20 @@ def count_zeros_real_many(
     L = np.column_stack([lb, inner, la])[ok]
     turns = iter(_phase_changes(logf, c[ok], r[ok], aspect, t, L, n_max, log_step))
     parity = real_sign(la) * real_sign(lb) < 0  # an odd number of real zeros
-    out: list[int | None] = []
-    for i in range(a.size):
-        turn = next(turns) if ok[i] else None
-        count = None if turn is None else int(round(turn / np.pi))
-        out.append(count if count is not None and count % 2 == parity[i]
-                   and abs(turn / np.pi - count) < 0.25 else None)
-    return out
+    return [_half_turns(next(turns) if ok[i] else None, bool(parity[i]))
+            for i in range(a.size)]
+
+
+def _half_turns(turn: float | None, sign_change: bool) -> int | None:
+    """The half turns of an f real at both ends of a path from its phase change ``turn``
+    along it: an integer, odd if and only if f changes sign between the ends (its real
+    zeros there are odd in number, non-real ones come in conjugate pairs); None where
+    the phase is not resolved, or is not within a quarter of such a count."""
+    if turn is None:
+        return None
+    count = int(round(turn / np.pi))
+    ok = count % 2 == sign_change and abs(turn / np.pi - count) < 0.25
+    return count if ok else None
 
 
 def count_zeros_deflated(
@@ -170,16 +177,9 @@ def count_zeros_even_deflated(
     L = deflated(_ellipse(c[0], r[0], aspect, t))
     if not np.all(np.isfinite(L.real)):  # a zero at an end: on the contour
         return None
-    turn = _phase_changes(deflated, c, r, aspect, t, L[None], n_max,
-                          np.pi / 4)[0]
-    if turn is None:
-        return None
-    half_turns = turn / np.pi  # an integer: f is real at both ends
-    count = int(round(half_turns))
-    same_sign = real_sign(L[:1]) * real_sign(L[-1:]) > 0
-    if abs(half_turns - count) >= 0.25 or (count % 2 == 0) != bool(same_sign[0]):
-        return None
-    return 2 * count
+    turn = _phase_changes(deflated, c, r, aspect, t, L[None], n_max, np.pi / 4)[0]
+    count = _half_turns(turn, bool(real_sign(L[0]) * real_sign(L[-1]) < 0))
+    return None if count is None else 2 * count
 
 
 def _deflated(logf, zeros, *, even: bool):
