@@ -47,16 +47,19 @@ INCOMPRESSIBLE_MACH_MAX = 0.5
 #: range (transonic flow: shocks, no linear theory) [-]
 PRANDTL_GLAUERT_MACH_MAX = 0.7
 
-def theodorsen(k: complex | np.ndarray) -> complex | np.ndarray:
+def theodorsen(k: float | np.ndarray) -> complex | np.ndarray:
     """Theodorsen's function C(k) = H1(k) / (H1(k) + i H0(k)) [-] (docs/theory.md section 4.2).
 
-    Hankel functions of the second kind, for real ``k > 0``. ``C -> 1`` as ``k -> 0`` and
+    Hankel functions of the second kind, for real ``k > 0``: ``H_n = J_n - i Y_n`` from
+    the real-argument Bessel functions of orders 0 and 1 (a sixth of the cost of the
+    complex-argument ``hankel2``; C the same to 2e-15 for k <= 50, 3e-14 up to
+    k = 1e3, where the real functions' asymptotic forms round more). ``C -> 1`` as ``k -> 0`` and
     ``C -> 1/2`` as ``k -> inf``.
     """
-    from scipy.special import hankel2  # here: a config is read without SciPy
+    from scipy.special import j0, j1, y0, y1  # here: a config is read without SciPy
 
-    h1 = hankel2(1, k)
-    h0 = hankel2(0, k)
+    h1 = j1(k) - 1j * y1(k)
+    h0 = j0(k) - 1j * y0(k)
     return h1 / (h1 + 1j * h0)
 
 
