@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .kernels import eig
+
 #: the eigenvector basis is trusted unless two eigenvalues nearly coincide (relative
 #: separation below SEP_MIN: a defective or nearly defective A) or, where |det V| of the
 #: unit eigenvectors falls below DETV_MIN, cond V exceeds COND_MAX; else the Schur path
@@ -37,8 +39,11 @@ def logdet(M: np.ndarray) -> np.ndarray:
 
 def eigen_basis(A: np.ndarray):
     """Eigenvalues w (..., n), eigenvectors V (..., n, n), ``log det V`` and whether the
-    basis is trusted (SEP_MIN, DETV_MIN, COND_MAX) of a stack A."""
-    w, V = np.linalg.eig(A)
+    basis is trusted (SEP_MIN, DETV_MIN, COND_MAX) of a stack A: a complex A by
+    `kernels.eig` (balanced, half of LAPACK's cost per matrix of a stack of small ones),
+    a real one by LAPACK's real ``geev``, whose conjugate pairs are exact (a real
+    determinant's phase stays 0 or pi)."""
+    w, V = eig(A) if np.iscomplexobj(A) else np.linalg.eig(A)
     logdet_v = logdet(V)
     n = w.shape[-1]
     gaps = np.abs(w[..., :, None] - w[..., None, :]) + np.where(np.eye(n, dtype=bool),

@@ -31,6 +31,21 @@ def test_eig_equals_lapack_on_random_matrices(n):
     assert residual.max() < 1e-13
 
 
+def test_eig_of_badly_scaled_matrices_equals_lapack():
+    """D^-1 M D with D over 16 decades (the scales of a stiff operator's states): the
+    balanced QR gives M's eigenvectors back through D as LAPACK's geev does (without the
+    balancing they were wrong by O(1), their residual at rounding level all the same)."""
+    rng = np.random.default_rng(3)
+    M = rng.standard_normal((20, 8, 8)) + 1j * rng.standard_normal((20, 8, 8))
+    d = 10.0 ** np.linspace(-8, 8, 8)
+    w, V = _kernels.eig(M / d[:, None] * d[None, :])
+    U = d[:, None] * V
+    U /= np.linalg.norm(U, axis=-2, keepdims=True)
+    residual = np.abs(M @ U - U * w[:, None, :]).max(axis=(1, 2)) / np.abs(M).max(axis=(1, 2))
+    assert residual.max() < 1e-13
+    assert np.allclose(np.linalg.norm(V, axis=-2), 1.0, rtol=1e-14)
+
+
 @pytest.mark.parametrize("A", [
     np.zeros((4, 4)),  # all zero
     np.diag([3.0, -1.0, 2.0]),  # already triangular

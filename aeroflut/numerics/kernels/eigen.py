@@ -1,9 +1,12 @@
 """Eigen-decompositions of stacks of small complex matrices, compiled: the modal V-g
-problems of the modal search (`aeroflut.solvers.modal`).
+problems of the modal search (`aeroflut.solvers.modal`) and the scaled bases of complex
+operators (`aeroflut.numerics.basis`: the precise determinants, a chain's pieces).
 
-`eig(A)` is a textbook Hessenberg + shifted QR, about twice as fast as LAPACK at n ~ 10
-(where LAPACK's per-call cost dominates), checked by its residual: a matrix whose
-residual is not at rounding level (EIG_RESIDUAL) is handed to LAPACK. One matrix is
+`eig(A)` is a textbook Hessenberg + shifted QR after a balancing (`dense.balance`, as
+LAPACK's geev: the eigenvectors of a badly scaled operator, a stiff warping pair's, keep
+their accuracy), about twice as fast as LAPACK at n ~ 10 (where LAPACK's per-call cost
+dominates), checked by its residual: a matrix whose residual is not at rounding level
+(EIG_RESIDUAL) is handed to LAPACK. One matrix is
 decomposed in four named steps (`_eig_one`): the Householder reduction to Hessenberg
 form (`_hessenberg`), implicit single-shift QR with Wilkinson shifts to the triangular
 Schur form (`_schur`: `_shift` and one bulge chase `_qr_sweep` per iteration; Golub &
@@ -17,6 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .dense import balance
 from .jit import compiled
 
 #: largest residual |A v - w v| / max|A_ij| of `eig` before LAPACK takes over [-]
@@ -237,13 +241,26 @@ def _eig_one(A, w, V):
 
 @compiled()
 def _eig_stack(A):
-    """`_eig_one` of every matrix of a stack (m, n, n): (w, V, residuals)."""
+    """`_eig_one` of every matrix of a stack (m, n, n), each balanced first
+    (`dense.balance`, ``B = D^-1 A D``, as LAPACK's geev balances), its eigenvectors
+    ``D v_B`` scaled back to unit norm: (w, V, residuals of the balanced matrices)."""
     m, n = A.shape[0], A.shape[1]
     w = np.empty((m, n), dtype=np.complex128)
     V = np.empty((m, n, n), dtype=np.complex128)
     res = np.empty(m)
+    d = np.empty(n)
     for q in range(m):
-        res[q] = _eig_one(A[q], w[q], V[q])
+        B = A[q].copy()
+        balance(B, d)
+        res[q] = _eig_one(B, w[q], V[q])
+        for j in range(n):
+            norm = 0.0
+            for i in range(n):
+                V[q, i, j] *= d[i]
+                norm += V[q, i, j].real ** 2 + V[q, i, j].imag ** 2
+            norm = np.sqrt(norm)
+            for i in range(n):
+                V[q, i, j] /= norm
     return w, V, res
 
 
