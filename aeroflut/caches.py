@@ -37,6 +37,9 @@ at once in one process):
                       inertia, the density or the damping solves it once). Safe: a lock.
     MODAL_MODELS      `ModalModel` by structure and frequencies (`solvers.modal`). Safe:
                       a lock.
+    QUADRATURES       the quadrature points and strip groups of a chain's modal model by
+                      its layout and strips (`solvers.modal`: the points of a sweep over
+                      a span-varying wing's inertia keep them). Safe: a lock.
     NEIGHBOUR         the in-vacuo operator, the frequencies, the flutter crossings and
                       the divergence roots of the last sweep points of each kind of wing,
                       continued by the next
@@ -170,6 +173,8 @@ MODES_SIZE = 16
 DIVERGENCE_SIZE = 16
 #: models kept by `solvers.modal.modal_model` (keyed by the structure and frequencies)
 MODAL_SIZE = 8
+#: chains' quadratures kept by `solvers.modal` (keyed by layout and strips)
+QUADRATURES_SIZE = 8
 #: the doublet lattice's factored influence matrices kept (by lattice, Mach, k: a table of
 #: generalised forces asks for one per reduced frequency)
 DLM_AIC_SIZE = 48
@@ -192,6 +197,7 @@ WINGS = BoundedCache(WINGS_SIZE)
 MODES = BoundedCache(MODES_SIZE)
 DIVERGENCE = BoundedCache(DIVERGENCE_SIZE)
 MODAL_MODELS = BoundedCache(MODAL_SIZE)
+QUADRATURES = BoundedCache(QUADRATURES_SIZE)
 NEIGHBOUR = ThreadStore()
 DLM_AICS = BoundedCache(DLM_AIC_SIZE)
 DLM_STEADY = BoundedCache(DLM_STEADY_SIZE)

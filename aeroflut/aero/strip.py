@@ -115,12 +115,11 @@ class StripTheory:
                                   self.section_lift_slope(sweep, lift_slope), ac,
                                   self.lift_deficiency)
 
-    def static_rows(self, semichord: float, elastic_axis: float, sweep: float,
-                    lift_slope: float | None = None,
-                    aerodynamic_center: float | None = None) -> np.ndarray:
+    def static_rows(self, semichord, elastic_axis, sweep: float, lift_slope=None,
+                    aerodynamic_center=None) -> np.ndarray:
         """`model.aero.static_load_rows` with this theory's c_l_alpha and a_c, or the
-        strip's own (`own`; numbers): (2, 4) per unit q_n; semichord [m], elastic_axis
-        [-], sweep [rad]."""
+        strips' own (`own`): (2, 4, ...) per unit q_n; semichord [m], elastic_axis [-]
+        (arrays broadcast), sweep [rad]."""
         _, ac = self.own(None, aerodynamic_center)
         return static_load_rows(semichord, elastic_axis, sweep,
                                 self.section_lift_slope(sweep, lift_slope), ac)

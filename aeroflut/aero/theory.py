@@ -119,8 +119,9 @@ class AerodynamicTheory(Protocol):
 
     def static_rows(self, semichord, elastic_axis, sweep: float, lift_slope=None,
                     aerodynamic_center=None) -> np.ndarray:
-        """Static load rows (2, 4) per unit normal dynamic pressure q_n [Pa] (the strip's
-        own c_l_alpha and a_c as in `harmonic_rows`)."""
+        """Static load rows (2, 4, ...) per unit normal dynamic pressure q_n [Pa] of
+        strips (arrays broadcast; the strips' own c_l_alpha and a_c as in
+        `harmonic_rows`)."""
         ...
 
     def generalized_forces(self, modes: Any, k, sweep: float, density: float) -> np.ndarray:

@@ -153,12 +153,14 @@ def harmonic_load_rows(
     return np.array([row_l, row_t], dtype=complex)
 
 
-def static_load_rows(semichord: float, a: float, sweep: float,
-                     lift_slope: float = THIN_AIRFOIL_LIFT_SLOPE,
-                     aerodynamic_center: float = QUARTER_CHORD) -> np.ndarray:
+def static_load_rows(semichord, a, sweep: float,
+                     lift_slope=THIN_AIRFOIL_LIFT_SLOPE,
+                     aerodynamic_center=QUARTER_CHORD) -> np.ndarray:
     """Static (steady, omega = 0, C = 1) loads per unit normal dynamic pressure (section 4).
 
-    Returns a real (2, 4) array ``Ms`` with ``[L, T] = q_n * Ms @ [h, theta, h_y, theta_y]``
+    Returns a real (2, 4, ...) array ``Ms`` (semichord, a, lift_slope and
+    aerodynamic_center broadcast: one strip of numbers, or a stack of strips) with
+    ``[L, T] = q_n * Ms @ [h, theta, h_y, theta_y]``
     where ``q_n = rho V_n^2 / 2`` [Pa]; lift-curve slope c_l_alpha, aerodynamic centre a_c,
     downwash point ``x_w = a_c + c_l_alpha / 2 pi`` [semichords] (Yates, module docstring):
     ``L = q_n c c_l_alpha [theta - tan L h_y + b (x_w - a) tan L theta_y]``,
@@ -168,7 +170,8 @@ def static_load_rows(semichord: float, a: float, sweep: float,
     b = semichord
     t = np.tan(sweep)
     xw = aerodynamic_center + lift_slope / THIN_AIRFOIL_LIFT_SLOPE
-    row_l = 2 * lift_slope * b * np.array([0.0, 1.0, -t, b * (xw - a) * t])
+    zero = np.zeros(np.broadcast(b, a, lift_slope, aerodynamic_center).shape)
+    row_l = 2 * lift_slope * b * np.array([zero, zero + 1.0, -(zero + t), b * (xw - a) * t])
     row_t = (a - aerodynamic_center) * b * row_l \
-        + np.array([0.0, 0.0, 0.0, -2 * np.pi * xw * b**3 * t])
+        + np.array([zero, zero, zero, -2 * np.pi * xw * b**3 * t])
     return np.array([row_l, row_t])

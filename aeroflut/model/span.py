@@ -211,10 +211,12 @@ class SpanFactory:
 
     def static_rows(self, theory) -> np.ndarray:
         """Static strip-load rows (M, 2, 4) per unit q_n of a local aerodynamic theory
-        (`static_strip`; a store carries no load)."""
+        (every section's strip as `static_strip`'s, in one batched call; a store carries
+        no load)."""
         rows = np.zeros((len(self.nodes), 2, 4))
-        for i in self._sections:
-            rows[i] = static_strip(theory, self.wing, self.nodes[i].section)
+        b, a, cla, ac = self._strips
+        rows[self._sections] = np.moveaxis(
+            theory.static_rows(b, a, self.wing.sweep, cla, ac), -1, 0)
         return rows
 
     def aero_rows(self, theory, ks: np.ndarray, density: float) -> np.ndarray:

@@ -14,7 +14,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..aero.theory import AerodynamicTheory
-from ..caches import MODAL_MODELS, memoized
+from ..caches import MODAL_MODELS, QUADRATURES, memoized
 from ..errors import SolverError
 from ..io.problem import Problem
 from ..model.planform import Planform, wing_planform
@@ -247,23 +247,16 @@ def _strip_groups(layout, piece_of: np.ndarray, eta: np.ndarray, strips: np.ndar
     return np.concatenate(groups), share
 
 
-def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
-                n_chain: int) -> ModalModel:
-    """`modal_model` of a span-varying wing: Gauss quadrature over every piece (the three
-    Gauss nodes of each Magnus step, where the sections are known), every node with its
-    own section's inertia (`operator.mass_rows`) and strips, the stores' inertia
-    (`operator.inertia_rows`, and ``J_b psi^2`` of their rotary inertia in bending) at
-    their stations in the generalized mass; n_chain: the
-    modes its chain resolves (`model.span.span_factory`)."""
-    factory = span_factory(wing, n_chain)
-    layout, nodes, l = op.layout, factory.nodes, wing.semispan
-    strips = np.array([strip_data(s) if isinstance(s, Wing) else [0.0, 0.0, np.nan, np.nan]
-                       for s in (node.section for node in nodes)])
-    key = (op.A0.tobytes(), op.A1.tobytes(), layout.key(), omega.tobytes(), n_quad,
-           strips.tobytes())
-    hit = MODAL_MODELS.get(key)
+def _span_quadrature(layout, n_quad: int, l: float, strips: np.ndarray, breaks: np.ndarray):
+    """The quadrature of `_span_model` along a chain and its strips: (eta, weights [m],
+    node of each point, stores (eta, node), strip groups and shares, `_strip_groups`),
+    kept by the layout, the strips' data and the runs' ``breaks`` (`caches.QUADRATURES`:
+    the points of a sweep that keep a chain's cuts and strips, over its inertia say,
+    share it)."""
+    key = (layout.key(), n_quad, l, strips.tobytes(), breaks.tobytes())
+    hit = QUADRATURES.get(key)
     if hit is not None:
-        return replace(hit, **aero)
+        return hit
     eta, weights, node_of, piece_of = [], [], [], []  # quadrature points, weights [m]
     stores = []  # (eta, node) of each store
     for j, kind in enumerate(layout.kinds):
@@ -281,6 +274,35 @@ def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
         node_of += list(at)
         piece_of += [j] * len(x)
     eta, weights, node_of = np.array(eta), np.array(weights), np.array(node_of, dtype=int)
+    groups, share = _strip_groups(layout, np.array(piece_of), eta, strips[node_of], breaks)
+    for a in (eta, weights, node_of, groups, share):
+        a.setflags(write=False)
+    found = (eta, weights, node_of, tuple(stores), groups, share)
+    QUADRATURES.put(key, found)
+    return found
+
+
+def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
+                n_chain: int) -> ModalModel:
+    """`modal_model` of a span-varying wing: Gauss quadrature over every piece (the three
+    Gauss nodes of each Magnus step, where the sections are known), every node with its
+    own section's inertia (`operator.mass_rows`) and strips, the stores' inertia
+    (`operator.inertia_rows`, and ``J_b psi^2`` of their rotary inertia in bending) at
+    their stations in the generalized mass; n_chain: the
+    modes its chain resolves (`model.span.span_factory`)."""
+    factory = span_factory(wing, n_chain)
+    layout, nodes, l = op.layout, factory.nodes, wing.semispan
+    strips = np.array([strip_data(s) if isinstance(s, Wing) else [0.0, 0.0, np.nan, np.nan]
+                       for s in (node.section for node in nodes)])
+    key = (op.A0.tobytes(), op.A1.tobytes(), layout.key(), omega.tobytes(), n_quad,
+           strips.tobytes())
+    hit = MODAL_MODELS.get(key)
+    if hit is not None:
+        return replace(hit, **aero)
+    own = not np.isnan(strips[:, 2:]).all()  # some section has its own aerodynamics
+    breaks = np.cumsum([s.length for s in wing.segments])[:-1] / l if own else np.empty(0)
+    eta, weights, node_of, stores, groups, share = _span_quadrature(layout, n_quad, l,
+                                                                    strips, breaks)
     at_stores = np.array([e for e, _ in stores])
     Y = null_solutions(op.matrix(omega**2), op.n_disp, np.concatenate([eta, at_stores]),
                        layout)
@@ -305,9 +327,6 @@ def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
         j_b = nodes[i].section.bending_inertia  # 1/2 J_b psi_dot^2
         if j_b:
             M = M + j_b * np.outer(psi_store[:, k], psi_store[:, k])
-    own = not np.isnan(strips[:, 2:]).all()  # some section has its own aerodynamics
-    breaks = np.cumsum([s.length for s in wing.segments])[:-1] / l if own else ()
-    groups, share = _strip_groups(layout, np.array(piece_of), eta, strips[node_of], breaks)
     uw = u[None] * (share * weights[:, None]).T[:, None, None, :]  # (groups, N, 2, nq)
     proj = (uw.reshape(-1, 2 * nm, nq) @ shapes.reshape(4 * nm, nq).T)
     proj = proj.reshape(-1, nm, 2, nm, 4).transpose(0, 2, 4, 1, 3)

@@ -42,6 +42,7 @@ def test_clear_caches_empties_every_cache_and_the_results_do_not_change():
 def test_every_cache_is_registered():
     named = (caches.OPERATOR_FACTORY, caches.SPAN_FACTORY, caches.SECTION_FACTORY,
              caches.STRUCTURES, caches.MODES, caches.DIVERGENCE, caches.MODAL_MODELS,
+             caches.QUADRATURES,
              caches.NEIGHBOUR,
              caches.DLM_AICS, caches.DLM_STEADY, caches.DLM_TABLES, caches.DLM_LAST_TABLE,
              caches.STRIP_WINGS, caches.STRIP_VALUES)

@@ -237,3 +237,27 @@ def test_a_fraction_an_ulp_past_an_end_is_the_end(goland_raw):
     (seg,) = aeroflut.wing_from_dict(raw).wing.segments
     assert math.copysign(1.0, seg.section(0.0).mass) == 1.0 == math.copysign(
         1.0, seg.inboard.mass)
+
+
+@pytest.mark.parametrize("theory", ["strip", "quasi-steady"])
+def test_a_chains_static_rows_are_its_sections_strips(goland_raw, theory):
+    """`SpanFactory.static_rows` (every section's strip in one batched call) gives the
+    bits of each section's own `static_strip`, with a segment's own c_l_alpha and a_c
+    varying along it, a uniform segment on the theory's, a store and sweep."""
+    from aeroflut.model.span import span_factory, static_strip
+    from aeroflut.model.wing import Store
+
+    raw = copy.deepcopy(goland_raw)
+    raw["geometry"]["sweep"] = 25.0
+    raw["aero"] = {"theory": theory}
+    raw["segments"] = [{"length": 3.048, "aero": VARYING_BEAM["aero"],
+                        "geometry": {"chord": [2.4, 1.8]}},
+                       {"length": 3.048}]
+    raw["stores"] = [{"at": 4.0, "mass": 20.0}]
+    problem = aeroflut.wing_from_dict(raw)
+    factory = span_factory(problem.wing, problem.analysis.n_modes)
+    rows = factory.static_rows(problem.theory)
+    for node, row in zip(factory.nodes, rows, strict=True):
+        own = (np.zeros((2, 4)) if isinstance(node.section, Store)
+               else static_strip(problem.theory, problem.wing, node.section))
+        assert np.array_equal(row, own) and np.array_equal(np.signbit(row), np.signbit(own))
