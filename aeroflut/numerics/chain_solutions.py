@@ -72,7 +72,7 @@ def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray):
     Om = exponents(A, layout)
     Y = np.empty((m, n, len(eta)), dtype=complex)
     with np.errstate(all="ignore"):  # a growing chain's products overflow: not used
-        Phi = expm_stack(Om.reshape(-1, n, n)).reshape(Om.shape)
+        Phi = expm_stack(Om.reshape(-1, n, n), balanced=True).reshape(Om.shape)
         inboard, X, big = carried(Phi, layout.root)
     direct = big <= SHAPES_GROWTH_MAX  # False for nan
     q = np.flatnonzero(direct)
@@ -91,7 +91,8 @@ def _direct_null(A: np.ndarray, layout: Layout, eta: np.ndarray):
         Y[q[:, None], :, at[None, :]] = ys.reshape(q.size, at.size, n)
     at = np.flatnonzero(~magnus)
     if at.size:
-        E = expm_stack((s[at][None, :, None, None] * Om[q][:, piece[at]]).reshape(-1, n, n))
+        E = expm_stack((s[at][None, :, None, None] * Om[q][:, piece[at]]).reshape(-1, n, n),
+                       balanced=True)
         ys = E.reshape(q.size, at.size, n, n) @ y0[:, piece[at], :, None]
         Y[q[:, None], :, at[None, :]] = ys[..., 0]
     return Y, direct

@@ -253,22 +253,23 @@ def _expm(M: np.ndarray) -> np.ndarray:
     return expm_stack(M[None])[0]
 
 
-def expm_stack(M: np.ndarray) -> np.ndarray:
-    """expm of a stack of matrices (m, n, n), compiled where numba is there."""
+def expm_stack(M: np.ndarray, balanced: bool = False) -> np.ndarray:
+    """expm of a stack of matrices (m, n, n), compiled where numba is there (``balanced``:
+    `kernels.chain_transfer`'s)."""
     if chain_transfer is None:
         from scipy.linalg import expm
 
         return expm(M)
-    return chain_transfer(M[:, None], np.array([CONSTANT]))
+    return chain_transfer(M[:, None], np.array([CONSTANT]), balanced)
 
 
 def magnus_transfers(nodes: np.ndarray) -> np.ndarray:
     """``expm(Omega)`` (m, n, n) of a stack of single MAGNUS steps from their node matrices
-    (m, 3, n, n) (`magnus6`), compiled where numba is there (the exponent and its expm in
-    one kernel call)."""
+    (m, 3, n, n) (`magnus6`), compiled where numba is there (the exponent and its balanced
+    expm in one kernel call)."""
     if chain_transfer is None:
         return expm_stack(magnus6(nodes[:, 0], nodes[:, 1], nodes[:, 2]))
-    return chain_transfer(nodes, np.array([MAGNUS]))
+    return chain_transfer(nodes, np.array([MAGNUS]), True)
 
 
 def carried(Phi: np.ndarray, root: np.ndarray):

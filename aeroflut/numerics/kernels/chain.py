@@ -274,8 +274,9 @@ def _log_det_chain(A, kinds, root, tip, B, theta):
 
 
 @compiled()
-def _chain_transfer(A, kinds, B, theta):
-    """The transfers ``expm(Omega_m) ... expm(Omega_1)`` of a stack of chains (s, M, n, n)."""
+def _chain_transfer(A, kinds, B, theta, balanced):
+    """The transfers ``expm(Omega_m) ... expm(Omega_1)`` of a stack of chains (s, M, n, n);
+    ``balanced``: as `_apply_factor`."""
     s, n = A.shape[0], A.shape[2]
     out = np.empty((s, n, n), dtype=A.dtype)
     W = np.empty((12, n, n), dtype=A.dtype)
@@ -283,7 +284,7 @@ def _chain_transfer(A, kinds, B, theta):
         for i in range(n):
             for j in range(n):
                 out[q, i, j] = 1.0 if i == j else 0.0
-        _chain_apply(A[q], kinds, out[q], B, theta, W, False)
+        _chain_apply(A[q], kinds, out[q], B, theta, W, balanced)
     return out
 
 
@@ -299,16 +300,18 @@ def log_det_chain(A: np.ndarray, kinds: np.ndarray, root: np.ndarray,
     return L.reshape(shape), big.reshape(shape)
 
 
-def chain_transfer(A: np.ndarray, kinds: np.ndarray) -> np.ndarray:
+def chain_transfer(A: np.ndarray, kinds: np.ndarray, balanced: bool = False) -> np.ndarray:
     """The transfer matrices (..., n, n) of a stack of chains of node matrices
     (..., M, n, n) (`_chain_apply`); of single matrices, their expm, with all kinds
-    CONSTANT."""
+    CONSTANT. ``balanced``: every factor by `dense.expm_balanced` (the factors of a
+    determinant's chain, the marches of its mode shapes), else by `dense.expm` (the step
+    doubling's probe, whose steps do not change)."""
     A = np.require(A, dtype=np.complex128 if np.iscomplexobj(A) else float,
                    requirements="CW")
     flat = A.reshape(-1, *A.shape[-3:])
     kinds = np.require(kinds, dtype=np.int64, requirements="CW")
-    return _chain_transfer(flat, kinds, PADE13, THETA13).reshape(*A.shape[:-3],
-                                                                  *A.shape[-2:])
+    return _chain_transfer(flat, kinds, PADE13, THETA13, balanced).reshape(
+        *A.shape[:-3], *A.shape[-2:])
 
 
 def chain_args(kinds, root, tip):
