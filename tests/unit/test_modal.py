@@ -28,6 +28,29 @@ def test_aerodynamic_changes_reuse_the_structure_and_nothing_else():
     assert c.frequencies[1] != pytest.approx(fresh.frequencies[1], rel=1e-3)
 
 
+def test_a_chains_kept_quadrature_gives_the_cold_model():
+    """Two tapered wings of one layout and strips, another inertia: the second's modal
+    model on the first's quadrature and strip groups (`caches.QUADRATURES`) is the
+    cold one's bit for bit; a wing cut otherwise gets its own quadrature."""
+    from aeroflut import caches
+
+    first = aeroflut.load_config(CONFIGS / "goland_tapered.yaml")
+    second = aeroflut.load_config(CONFIGS / "goland_tapered.yaml", {"inertia.cg_offset": 0.21})
+    aeroflut.clear_caches()
+    modal.modal_model(first, 6)
+    kept = modal.modal_model(second, 6)
+    assert len(caches.QUADRATURES) == 1  # the second found the first's
+    aeroflut.clear_caches()
+    cold = modal.modal_model(second, 6)
+    for name in ("frequencies", "mass", "y", "weights", "shapes"):
+        assert np.array_equal(getattr(kept, name), getattr(cold, name)), name
+    k = np.array([0.1, 0.5, 2.0])
+    assert np.array_equal(kept.aero_mass(k), cold.aero_mass(k))
+    stepped = aeroflut.load_config(CONFIGS / "goland_stepped_store.yaml")
+    modal.modal_model(stepped, 6)
+    assert len(caches.QUADRATURES) == 2
+
+
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml", "composite_fsw.yaml"])
 def test_harmonic_eigenvalues_solve_the_generalized_problem(config):
     """``K q = p (M + Q(k)) q``, solved as the standard problem D (M + Q) D r = r / p:
