@@ -170,8 +170,13 @@ def static_load_rows(semichord, a, sweep: float,
     b = semichord
     t = np.tan(sweep)
     xw = aerodynamic_center + lift_slope / THIN_AIRFOIL_LIFT_SLOPE
-    zero = np.zeros(np.broadcast(b, a, lift_slope, aerodynamic_center).shape)
-    row_l = 2 * lift_slope * b * np.array([zero, zero + 1.0, -(zero + t), b * (xw - a) * t])
+    shape = np.broadcast(b, a, lift_slope, aerodynamic_center).shape
+    zero = np.zeros(shape)
+
+    def full(x):  # an entry over every strip, its bits kept
+        return np.broadcast_to(x, shape)
+
+    row_l = 2 * lift_slope * b * np.array([zero, full(1.0), full(-t), full(b * (xw - a) * t)])
     row_t = (a - aerodynamic_center) * b * row_l \
-        + np.array([zero, zero, zero, -2 * np.pi * xw * b**3 * t])
+        + np.array([zero, zero, zero, full(-2 * np.pi * xw * b**3 * t)])
     return np.array([row_l, row_t])

@@ -70,6 +70,28 @@ def test_eig_hands_doubtful_matrices_to_lapack(monkeypatch):
     assert np.array_equal(w, w_ref) and np.array_equal(V, V_ref)
 
 
+def test_eig_hands_a_failed_qr_to_lapack(monkeypatch):
+    """A QR that gives up (residual inf, its w and V unset: zero, as fresh memory) is not
+    scaled back by a zero norm (compiled, a ZeroDivisionError): LAPACK takes the matrix
+    (the stack's kernel run as Python, its QR made to fail)."""
+    import warnings
+
+    def gave_up(B, w, V):
+        V[:] = 0.0
+        return np.inf
+
+    rng = np.random.default_rng(8)
+    A = rng.standard_normal((3, 5, 5)) + 1j * rng.standard_normal((3, 5, 5))
+    monkeypatch.setattr(eigen, "_eig_one", gave_up)
+    monkeypatch.setattr(eigen, "_eig_stack", getattr(eigen._eig_stack, "py_func",
+                                                     eigen._eig_stack))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # 0/0 in Python: a RuntimeWarning
+        w, V = _kernels.eig(A)
+    w_ref, V_ref = np.linalg.eig(A)
+    assert np.array_equal(w, w_ref) and np.array_equal(V, V_ref)
+
+
 def test_real_determinant_kernel_equals_complex():
     """A real stack (in vacuo) in real arithmetic gives the bits of the complex kernel."""
     op = modal_operator(load_config(CONFIGS / "goland.yaml", ["structure.warping=restrained"]).wing)

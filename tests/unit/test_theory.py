@@ -102,6 +102,27 @@ def test_strip_rows_are_the_strip_loads_bit_for_bit(cla, ac):
     assert np.array_equal(theory.static_rows(B, A, SWEEP), static_load_rows(B, A, SWEEP, cla, ac))
 
 
+@pytest.mark.parametrize("sweep", [SWEEP, -0.0])
+def test_static_rows_of_strips_are_each_strips_rows(sweep):
+    """Static rows of a stack of strips (any of the four inputs an array, the others
+    numbers) are (2, 4, m): each strip's own (2, 4) rows, bit for bit, signs of zero
+    included."""
+    b, a = np.array([0.6, 0.9, 1.2]), np.array([-0.4, -0.34, -0.2])
+    cla, ac = np.array([5.0, 2 * np.pi, 6.5]), np.array([-0.5, -0.45, -0.3])
+    for args in ((b, a, cla, ac), (B, a, 2 * np.pi, -0.5), (b, A, 5.1, -0.31),
+                 (B, A, cla, -0.5), (B, A, 2 * np.pi, ac)):
+        rows = static_load_rows(args[0], args[1], sweep, args[2], args[3])
+        assert rows.shape == (2, 4, 3) and rows.dtype == float
+        for i in range(3):
+            one = static_load_rows(*(np.atleast_1d(x)[min(i, np.size(x) - 1)]
+                                     for x in args[:2]), sweep,
+                                   *(np.atleast_1d(x)[min(i, np.size(x) - 1)]
+                                     for x in args[2:]))
+            assert one.shape == (2, 4)
+            assert np.array_equal(rows[..., i], one)
+            assert np.array_equal(np.signbit(rows[..., i]), np.signbit(one))
+
+
 def test_quasi_steady_tends_to_strip_as_k_goes_to_zero():
     """The loads at a fixed normal speed, omega^2 rows = (V_n/b)^2 k^2 rows, differ by
     the lag 1 - C(k) = O(k ln(1/k)) of the circulatory lift (Theodorsen's small-k

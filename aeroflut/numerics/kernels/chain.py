@@ -143,7 +143,8 @@ def _horner(C, d, p, out):
 def _apply_factor(Om, X, Y, B, theta, W, big, balanced):
     """``X <- expm(Om) X`` in place (Y: workspace of X's shape); returns the growth so far
     (the largest entry of ``big``, the factor and the product). ``balanced``: the factor
-    by `dense.expm_balanced` (the determinants), else by `dense.expm` (the transfers)."""
+    by `dense.expm_balanced` (the determinants, the mode shapes' transfers), else by
+    `dense.expm` (the step doubling's probe transfer)."""
     R = expm_balanced(Om, B, theta, W) if balanced else expm(Om, B, theta, W)
     big = max_abs(R, big)
     matmul(R, X, Y)

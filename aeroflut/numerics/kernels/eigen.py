@@ -5,8 +5,9 @@ operators (`aeroflut.numerics.basis`: the precise determinants, a chain's pieces
 `eig(A)` is a textbook Hessenberg + shifted QR after a balancing (`dense.balance`, as
 LAPACK's geev: the eigenvectors of a badly scaled operator, a stiff warping pair's, keep
 their accuracy), about twice as fast as LAPACK at n ~ 10 (where LAPACK's per-call cost
-dominates), checked by its residual: a matrix whose residual is not at rounding level
-(EIG_RESIDUAL) is handed to LAPACK. One matrix is
+dominates), checked by its residual (that of the balanced matrix, whose eigenvalues
+are A's): a matrix whose residual is not at rounding level (EIG_RESIDUAL) is handed to
+LAPACK. One matrix is
 decomposed in four named steps (`_eig_one`): the Householder reduction to Hessenberg
 form (`_hessenberg`), implicit single-shift QR with Wilkinson shifts to the triangular
 Schur form (`_schur`: `_shift` and one bulge chase `_qr_sweep` per iteration; Golub &
@@ -23,7 +24,8 @@ import numpy as np
 from .dense import balance
 from .jit import compiled
 
-#: largest residual |A v - w v| / max|A_ij| of `eig` before LAPACK takes over [-]
+#: largest residual |B v - w v| / max|B_ij| of `eig` (B the balanced A) before LAPACK
+#: takes over [-]
 EIG_RESIDUAL = 1e-12
 #: the unit roundoff of float64 (the deflation test, the floor of the back substitution)
 EPS = 2.220446049250313e-16
@@ -243,7 +245,8 @@ def _eig_one(A, w, V):
 def _eig_stack(A):
     """`_eig_one` of every matrix of a stack (m, n, n), each balanced first
     (`dense.balance`, ``B = D^-1 A D``, as LAPACK's geev balances), its eigenvectors
-    ``D v_B`` scaled back to unit norm: (w, V, residuals of the balanced matrices)."""
+    ``D v_B`` scaled back to unit norm: (w, V, residuals of the balanced matrices; inf
+    where the QR did not converge, w and V of that matrix then unset)."""
     m, n = A.shape[0], A.shape[1]
     w = np.empty((m, n), dtype=np.complex128)
     V = np.empty((m, n, n), dtype=np.complex128)
@@ -253,6 +256,8 @@ def _eig_stack(A):
         B = A[q].copy()
         balance(B, d)
         res[q] = _eig_one(B, w[q], V[q])
+        if not np.isfinite(res[q]):  # the QR gave up, V unset: LAPACK takes it (`eig`)
+            continue
         for j in range(n):
             norm = 0.0
             for i in range(n):
@@ -267,8 +272,8 @@ def _eig_stack(A):
 def eig(A: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Eigenvalues (..., n) and unit eigenvectors (columns, (..., n, n)) of a stack of
     small complex matrices, as `numpy.linalg.eig` (in another order) but ~2x faster
-    for n ~ 10: LAPACK's per-call cost dominates there. A matrix whose residual is not
-    at rounding level (EIG_RESIDUAL) is handed to LAPACK."""
+    for n ~ 10: LAPACK's per-call cost dominates there. A matrix whose residual (of its
+    balanced form) is not at rounding level (EIG_RESIDUAL) is handed to LAPACK."""
     A = np.require(A, dtype=np.complex128, requirements="CW")
     if not np.isfinite(A).all():
         return np.linalg.eig(A)  # raises LinAlgError, as numpy does
