@@ -52,9 +52,9 @@ def theodorsen(k: float | np.ndarray) -> complex | np.ndarray:
 
     Hankel functions of the second kind, for real ``k > 0``: ``H_n = J_n - i Y_n`` from
     the real-argument Bessel functions of orders 0 and 1 (a sixth of the cost of the
-    complex-argument ``hankel2``; C the same to 2e-15 for k <= 50, 3e-14 up to
-    k = 1e3, where the real functions' asymptotic forms round more). ``C -> 1`` as ``k -> 0`` and
-    ``C -> 1/2`` as ``k -> inf``.
+    complex-argument ``hankel2``; C the same to 2e-15 for k <= 50, 3e-14 up to k = 1e3,
+    where the real functions' asymptotic forms round more). ``C -> 1`` as ``k -> 0``
+    and ``C -> 1/2`` as ``k -> inf``.
     """
     from scipy.special import j0, j1, y0, y1  # here: a config is read without SciPy
 
