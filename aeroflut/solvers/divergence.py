@@ -24,8 +24,8 @@ not an error.
 A sweep continues its points (`divergence`'s ``guess``, a predicted lambda_div): the two
 scan points around the prediction are evaluated; where F changes sign between them the
 certificate's count over the ellipse of [0, end] (the same contour as the scan's) is
-taken at once, with the growth fitted through four points and the bracket's root
-divided out (`_continued_root`). No zero left proves that this bracket holds the first
+taken at once, the bracket's root divided out and the growth fitted through F at 0 and
+at the bracket's ends (`_continued_root`). No zero left proves that this bracket holds the first
 real root, so the scan would have found the same bracket: the root, refined from the
 same bracket and end values, has the same bits as the scan's. Any other count, or no
 sign change, falls back to the scan.
@@ -241,20 +241,25 @@ def _first_sign_change(F, lam: np.ndarray):
     return None, L
 
 
-def _without_growth(F, lam: np.ndarray, L: np.ndarray):
-    """``(G, G(lam))`` with ``G = log F - P``, P the real quadratic fitted to ``log |F|``
-    at the scanned points ``lam`` (log values L): ``exp(P)`` is entire, positive on the
-    real axis and never zero, so G has F's zeros and signs, while the exponential growth
-    of a stiff operator (``log |F| ~ lambda^2`` where a first-order torsion term grows
-    like q_n), which the contours would otherwise resolve point by point, is mostly
-    divided out."""
-    finite = np.isfinite(L.real)  # not a scan point exactly on a root
+def _without_growth(F, lam: np.ndarray, L: np.ndarray, zeros=()):
+    """``(G, G(lam))`` with ``G = log F - P``, P the real quadratic fitted to ``log |F(x) /
+    prod_i (x - zeros_i)|`` at the scanned points ``lam`` (log values L; ``zeros``: real
+    zeros of F already found): ``exp(P)`` is entire, positive on the real axis and never
+    zero, so G has F's zeros and signs, while the exponential growth of a stiff operator
+    (``log |F| ~ lambda^2`` where a first-order torsion term grows like q_n), which the
+    contours would otherwise resolve point by point, is mostly divided out. With the
+    zeros left out of the fit, the values next to one (a bracket's ends) do not bend P
+    towards its logarithmic dip: ``G / prod_i (z - zeros_i)``, the function a deflated
+    count follows, is then nearly flat."""
+    dip = np.sum(np.log(np.abs(lam[:, None] - np.asarray(zeros, dtype=float))), axis=1)
+    y = L.real - dip
+    finite = np.isfinite(y)  # not a scan point exactly on a root
     if np.count_nonzero(finite) < 3:
         return F, L
     unit = lam[-1]  # lambda / unit in [0, 1]: the normal equations are well conditioned
     x = lam[finite] / unit
     V = np.stack([np.ones_like(x), x, x * x], axis=1)
-    p0, p1, p2 = np.linalg.solve(V.T @ V, V.T @ L.real[finite])
+    p0, p1, p2 = np.linalg.solve(V.T @ V, V.T @ y[finite])
 
     def P(lam_):  # the fitted quadratic growth
         return (p2 * (lam_ / unit) + p1) * (lam_ / unit) + p0
@@ -397,10 +402,11 @@ def _continued_root(F, lam: np.ndarray, guess: float):
     The scan interval of the prediction, lam[i] <= guess < lam[i + 1], is evaluated,
     and if F keeps its sign across it, CONTINUE_REACH intervals on each side
     (`_bracket_near`): the first interval with a sign change (Fa Fb <= 0) is the
-    bracket. The growth ``exp(P)`` is fitted (`_without_growth`) through F at 0, at
-    lam[i // 2] and at the bracket's ends, and the zeros of ``G = F / exp(P)`` inside
-    the ellipse of [0, end] (`_contour_end`, as the scan's certificate) are counted with
-    the bracket's root r divided out (`counts.count_zeros_deflated`): none left, r is the
+    bracket. The growth ``exp(P)`` of ``F / (x - r)``, r the bracket's root, is fitted
+    (`_without_growth`) through F at 0 and at the bracket's ends, and the zeros of ``G =
+    F / exp(P)`` inside the ellipse of [0, end] (`_contour_end`, as the scan's
+    certificate) are counted with r divided out (`counts.count_zeros_deflated`; its first
+    three points mostly suffice, as ``G / (z - r)`` is nearly flat): none left, r is the
     one zero there, so no real root lies below the bracket, the scan's first sign change
     is this bracket and its root, refined from the same ends
     (`roots.bracketed_real_roots`), has the same bits."""
@@ -409,9 +415,9 @@ def _continued_root(F, lam: np.ndarray, guess: float):
         return None
     j, la, lb = found
     r = float(bracketed_real_roots(F, lam[j:j + 1], lam[j + 1:j + 2], [la], [lb])[0])
-    pts = np.array([0.0, lam[j // 2], lam[j], lam[j + 1]])
-    Lp = np.concatenate([F(pts[:2]), [la, lb]])
-    G, LG = _without_growth(F, pts, Lp)
+    pts = np.array([0.0, lam[j], lam[j + 1]])
+    Lp = np.concatenate([F(pts[:1]), [la, lb]])
+    G, LG = _without_growth(F, pts, Lp, zeros=[r])
     end = _contour_end(lam, j, r)
     l_end = LG[-1] if end == lam[j + 1] else G(np.array([end]))[0]
     if count_zeros_deflated(G, [r], 0.0, end, LG[0], l_end, aspect=CERTIFICATE_ASPECT) != 0:

@@ -90,7 +90,9 @@ def test_extrapolated():
 def test_a_continued_divergence_root_has_the_bits_of_the_scan(offset):
     """From a prediction near the root (one scan step is 4 %) the continued search
     costs a fraction of the scan and gives the same result; from a poor one it falls
-    back to the scan, with the same result again."""
+    back to the scan, with the same result again. Near: the bracket (2 determinants, 4
+    where it is the next scan interval), its refinement (~5), F(0) and the certificate's
+    first points (3) suffice, its growth being fitted without the bracket's root."""
     wing = aeroflut.load_config(GOLAND)
     clear_caches()
     cold = divergence(wing)
@@ -99,7 +101,7 @@ def test_a_continued_divergence_root_has_the_bits_of_the_scan(offset):
     assert (warm.speed, warm.lambda_div, warm.verified, warm.message) \
         == (cold.speed, cold.lambda_div, cold.verified, cold.message)
     if abs(offset) <= 0.03:
-        assert warm.n_det < cold.n_det / 2
+        assert warm.n_det <= 13 < cold.n_det
 
 
 def test_no_divergence_is_scanned_whatever_the_guess():
