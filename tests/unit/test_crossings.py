@@ -41,6 +41,27 @@ def test_newton_converges_to_the_crossing_from_a_nearby_start(goland_onset):
     assert newton_crossing(prob, 1.02 * k, 0.98 * w, (0.5 * k, 0.9 * k)) is None  # out
 
 
+@pytest.mark.parametrize("offset, most", [(1e-6, 4), (1e-3, 7), (2e-2, 12)])
+def test_chord_newton_finds_the_root_with_fewer_determinants(goland_onset, offset, most):
+    """The chord variant (`newton_crossing`'s ``chord``) converges to the root of the full
+    Newton (the modal search's tolerance, on the direct kernel) and is cheaper: from a
+    predicted start (1e-6) one Newton step and one chord step, 4 determinants where the
+    full Newton takes 6; from a poor one it takes the Jacobian again where the chord is
+    slow."""
+    prob, f = goland_onset
+    k, w = f.reduced_frequency, f.frequency
+    runs = {}
+    for chord in (False, True):
+        n0 = prob.n_det
+        x, slope = newton_crossing(prob, k * (1 + offset), w * (1 - offset), (0.5 * k, 2 * k),
+                                   xtol=1e-9, chord=chord)
+        runs[chord] = (x, slope, prob.n_det - n0)
+    (x0, s0, n0), (x1, s1, n1) = runs[False], runs[True]
+    assert x1 == pytest.approx([k, w], rel=1e-11) and x0 == pytest.approx(x1, rel=1e-11)
+    assert s1 < 0 and s0 < 0
+    assert n1 <= most and n1 < n0
+
+
 def test_polish_depends_on_the_rounded_root_only(goland_onset):
     """Starts that round to the same 9 digits give the same bits (sweeps are
     order-independent), at machine precision."""

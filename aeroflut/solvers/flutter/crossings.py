@@ -28,6 +28,11 @@ DIRECT_XTOL = 1e-9
 PRECISE_NEAR = 1e-6
 #: a Newton run that ran out of iterations is still accepted at this relative step [-]
 STALL_XTOL = 1e-10
+#: a chord step (`newton_crossing`'s ``chord``) is kept while it is at most this fraction
+#: of the step before it (the error it leaves is about that fraction of its own size:
+#: at convergence within 1e-3 xtol, below the direct kernel's own scatter); a slower one
+#: is taken again with a new Jacobian [-]
+CHORD_RATE = 1e-3
 #: significant digits of the root `polish` starts from, and its largest accepted step [-]
 POLISH_DIGITS = 9
 POLISH_STEP_MAX = 1e-8
@@ -42,19 +47,22 @@ def p_factor(damping: float) -> complex | float:
 
 
 def _jacobian(prob: FlutterProblem, x: np.ndarray, *, precise: bool = True,
-              damping: float = 0.0) -> np.ndarray:
-    """``J = grad f / f`` (complex (2,)) of ``f(k, omega) = det D(k, omega^2 / (1 + i
-    g_s))`` at x (g_s = ``damping``) by forward differences of ``log f``: ``(f(x + dx) -
-    f(x)) / (dx f(x)) = expm1(dL) / dx``, exact ratios, so a step comparable to the
-    distance to the root stays a plain secant."""
+              damping: float = 0.0, l0: complex | None = None) -> tuple[np.ndarray, complex]:
+    """``(J, log f(x))``, ``J = grad f / f`` (complex (2,)) of ``f(k, omega) = det D(k,
+    omega^2 / (1 + i g_s))`` at x (g_s = ``damping``) by forward differences of ``log f``:
+    ``(f(x + dx) - f(x)) / (dx f(x)) = expm1(dL) / dx``, exact ratios, so a step
+    comparable to the distance to the root stays a plain secant. ``l0``: log f(x), when
+    already evaluated (with the same ``precise``)."""
     k, w = x
     dk, dw = DIFF_STEP * k, DIFF_STEP * w
     c = p_factor(damping)
-    L0, Lw, Lk = prob.logdet_points([k, k, k + dk],
-                                    [c * w * w, c * (w + dw) ** 2, c * w * w],
-                                    precise=precise)
+    ks, ps = [k, k + dk], [c * (w + dw) ** 2, c * w * w]
+    if l0 is None:
+        ks, ps = [k, *ks], [c * w * w, *ps]
+    L = prob.logdet_points(ks, ps, precise=precise)
+    L0, (Lw, Lk) = (L[0], L[1:]) if l0 is None else (l0, L)
     with np.errstate(invalid="ignore", divide="ignore"):  # k = 0: `_newton_step` refuses it
-        return np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw])
+        return np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw]), L0
 
 
 def _newton_step(J: np.ndarray) -> np.ndarray | None:
@@ -68,7 +76,7 @@ def _newton_step(J: np.ndarray) -> np.ndarray | None:
 
 
 def newton_crossing(prob: FlutterProblem, k0: float, omega0: float, bounds,
-                    xtol: float = 1e-13, damping: float = 0.0):
+                    xtol: float = 1e-13, damping: float = 0.0, chord: bool = False):
     """Newton on the real pair (k, omega) of det D(k, omega^2 / (1 + i g_s)) = 0 (docs/theory.md
     section 6.2), g_s = ``damping`` [-]: where the branch's required damping is g_s.
 
@@ -79,16 +87,36 @@ def newton_crossing(prob: FlutterProblem, k0: float, omega0: float, bounds,
     if an iterate leaves ``bounds`` (k range) or stalls. ``xtol``: relative step at
     convergence (from DIRECT_XTOL up the direct kernel is accurate enough; a `polish` then
     reaches machine precision).
+
+    ``chord``: after the first step, keep the last Jacobian of f (``grad f``, the last
+    computed ``J`` times ``f`` there) and evaluate f alone, one determinant instead of
+    three a step, while each step is at most CHORD_RATE of the one before (else the
+    Jacobian is taken again at the same point, its f reused): from a start within
+    ``e`` of the root (relative), the error after a chord step is about ``e`` times the
+    one before it, so a predicted start (a sweep's, within ~1e-6) converges in one
+    Newton step and one chord step, four determinants instead of six.
     """
     x = np.array([k0, omega0])
     step = np.full(2, np.inf)
+    kept = None  # (grad f / f at the last Jacobian, log f there) for the chord steps
     for _ in range(NEWTON_MAXITER):
         # the direct kernel while far from the root, the scaled basis for the last steps
         precise = xtol < DIRECT_XTOL and bool(np.all(np.abs(step) <= PRECISE_NEAR * np.abs(x)))
-        J = _jacobian(prob, x, precise=precise, damping=damping)
-        step = _newton_step(J)
-        if step is None:
-            return None
+        J = l0 = None
+        if kept is not None:  # a chord step: f alone at x, grad f kept
+            l0 = complex(prob.logdet_points([x[0]], [p_factor(damping) * x[1] ** 2],
+                                            precise=precise)[0])
+            J = kept[0] * np.exp(kept[1] - l0)
+            new = _newton_step(J)
+            if new is None or not np.all(np.abs(new) <= CHORD_RATE * np.abs(step)):
+                J = None  # too slow: a new Jacobian at x
+        if J is None:
+            J, l0 = _jacobian(prob, x, precise=precise, damping=damping, l0=l0)
+            new = _newton_step(J)
+            if new is None:
+                return None
+            kept = (J, l0) if chord else None
+        step = new
         x = x + step / max(1.0, np.max(np.abs(step / x)) / STEP_FRACTION)
         if not (bounds[0] <= x[0] <= bounds[1] and x[1] > 0):
             return None
@@ -105,7 +133,7 @@ def polish(prob: FlutterProblem, x: np.ndarray, damping: float = 0.0) -> np.ndar
     so the digits do not depend on the path that found it (a warm or a cold start): sweeps
     give the same bytes in any order."""
     x0 = np.array([float(f"{v:.{POLISH_DIGITS}g}") for v in x])
-    step = _newton_step(_jacobian(prob, x0, damping=damping))
+    step = _newton_step(_jacobian(prob, x0, damping=damping)[0])
     ok = step is not None and np.all(np.abs(step) <= POLISH_STEP_MAX * np.abs(x0))
     return x0 + step if ok else x
 

@@ -332,7 +332,8 @@ def _modal_crossing(prob: FlutterProblem, br: Branch, j: int, step: float,
     ks, g, gs = br.k, br.excess, br.structural_damping
     k0, w0 = interpolated_crossing(br, j, log_k=True)
     root = newton_crossing(prob, *_start(starts, br, j, step, k0, w0),
-                           (0.5 * ks[j + 1], 2.0 * ks[j]), xtol=MODAL_XTOL, damping=gs)
+                           (0.5 * ks[j + 1], 2.0 * ks[j]), xtol=MODAL_XTOL, damping=gs,
+                           chord=True)
     where = f"mode {br.mode}: the modal crossing near V = {br.speed[j]:.4g} m/s"
     if root is None:
         raise Unverified(f"{where} has no exact root")
