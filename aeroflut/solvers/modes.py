@@ -78,6 +78,14 @@ RIGID_BODY = 1e-7
 #: from pi/4 on; a turn hides only from 7 pi/4 on). One ellipse over a long scan
 #: aliases: it counts 30 of the 40 frequencies below 5915 rad/s of the Goland wing [-]
 COUNT_STEPS = 48
+#: grid points per block of the scan (one batched determinant call), and, once roots
+#: are found, the margin on the points the roots still wanted take at the density of
+#: those found, with the least block (`_block_points`) [-]
+SCAN_BLOCK, BLOCK_MARGIN, BLOCK_MIN = 63, 1.5, 8
+#: the scan's grid steps beyond the last certified root, in steps of the certified part:
+#: the extra roots of a modal basis need sign changes only (a close pair missed there
+#: changes the basis, which no result depends on, `natural_frequencies`'s certified) [-]
+EXTRA_STRIDE = 4
 #: first points on the ellipse of `_zeros_below` (below the scan's start det D hardly
 #: varies but near a root, and the contour is refined there) [-]
 ZERO_POINTS = 8
@@ -378,12 +386,16 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
     below = _below_start(wing, f, logf, w_start, l_lo)
     rigid, low = (0, []) if below is None else below
     n_scan = n_modes - rigid - len(low)  # the roots wanted above the start
+    n_count = certified - rigid - len(low)  # those among them the count certifies
     xs, ls = [w_lo], [l_lo]  # the grid and log det D there, for the count
     while True:
-        # next block of grid points (vectorised determinant)
+        # next block of grid points (vectorised determinant), no longer than the roots
+        # still wanted need at the density of those found (the grid is the same); past
+        # the certified roots, the extra ones are looked for on a coarser grid
         grid = [w_lo]
-        while len(grid) < 64:
-            grid.append(grid[-1] + _frequency_step(wing, grid[-1]))
+        stride = EXTRA_STRIDE if omega_max is None and len(roots) >= max(n_count, 1) else 1
+        while len(grid) <= _block_points(len(xs), len(roots), n_scan, stride):
+            grid.append(grid[-1] + stride * _frequency_step(wing, grid[-1]))
         grid = np.array(grid)
         if omega_max is not None:
             grid = grid[grid <= omega_max]
@@ -438,6 +450,17 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
         message=("" if ok else f"found {len(roots)} of {n_modes} modes")
         + ("" if verified else f" (not verified: {reason})"),
     )
+
+
+def _block_points(scanned: int, found: int, wanted: int, stride: int = 1) -> int:
+    """The grid points of the scan's next block [-]: SCAN_BLOCK, or, once roots are found,
+    BLOCK_MARGIN times the points a root has taken so far for each root still wanted (at
+    least BLOCK_MIN; ``stride`` times fewer on a grid that many times coarser): the last
+    block stops near the last root wanted instead of up to SCAN_BLOCK points beyond it."""
+    if found == 0 or wanted <= found:
+        return SCAN_BLOCK
+    need = BLOCK_MARGIN * scanned / found * (wanted - found) / stride
+    return int(min(SCAN_BLOCK, max(BLOCK_MIN, np.ceil(need))))
 
 
 def _pieces(wing: Wing, f, x: np.ndarray, L: np.ndarray) -> list[tuple[float, float, int | None]]:

@@ -254,8 +254,44 @@ def test_a_modal_basis_counts_only_its_branches_modes(config):
         assert part.frequencies[:6] == full.frequencies[:6]
         assert np.allclose(part.frequencies, full.frequencies, rtol=1e-7, atol=0)
         assert part.n_det < full.n_det
-    assert cold6.frequencies == cold.frequencies  # a scan's sign changes, refined alike
+    # a scan's sign changes, refined alike, the extra ones from the coarser grid's
+    # brackets (`modes.EXTRA_STRIDE`): the same roots to a few eps, for fewer points
+    assert cold6.frequencies[:6] == cold.frequencies[:6]
+    assert np.allclose(cold6.frequencies, cold.frequencies, rtol=1e-13, atol=0)
     aeroflut.clear_caches()
     skipped = np.array(guess)[[0, 1, 4, 5, 6, 7, 8]]  # modes 3 and 4 left out
     res = aeroflut.natural_frequencies(wing, 7, guess=skipped, certified=6)
     assert res.verified and res.frequencies == cold.frequencies[:7]
+
+
+@pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
+def test_a_scan_stops_near_its_last_root(monkeypatch, config):
+    """The scan's blocks shortened to the roots still wanted (`modes._block_points`) and
+    its grid coarser past the certified roots (`modes.EXTRA_STRIDE`) find the same nine
+    modes as full blocks on the fine grid throughout: the six certified the same bits, the
+    extra three to a few eps (other brackets of the same roots), for fewer
+    determinants."""
+    from aeroflut.solvers import modes
+
+    wing = aeroflut.load_config(ROOT / "configs" / config)
+    aeroflut.clear_caches()
+    short = aeroflut.natural_frequencies(wing, 9, certified=6)
+    monkeypatch.setattr(modes, "EXTRA_STRIDE", 1)
+    monkeypatch.setattr(modes, "BLOCK_MARGIN", np.inf)
+    aeroflut.clear_caches()
+    full = aeroflut.natural_frequencies(wing, 9, certified=6)
+    assert short.verified and full.verified
+    assert short.frequencies[:6] == full.frequencies[:6]
+    assert np.allclose(short.frequencies, full.frequencies, rtol=1e-13, atol=0)
+    assert short.n_det < 0.9 * full.n_det
+
+
+def test_block_points():
+    from aeroflut.solvers.modes import BLOCK_MIN, SCAN_BLOCK, _block_points
+
+    assert _block_points(100, 0, 9) == SCAN_BLOCK  # nothing found yet: a full block
+    assert _block_points(100, 9, 9) == SCAN_BLOCK
+    assert _block_points(100, 5, 9) == SCAN_BLOCK  # 1.5 * 20 * 4 = 120 > the block
+    assert _block_points(100, 5, 6) == 30  # 1.5 * 20 points for the one root left
+    assert _block_points(100, 5, 6, stride=4) == 8  # on a grid four times coarser
+    assert _block_points(100, 50, 51) == BLOCK_MIN
