@@ -170,12 +170,15 @@ class SpanFactory:
                              tip=np.arange(nd, n))
         self._sections = [i for i, node in enumerate(nodes) if not isinstance(node.section,
                                                                               Store)]
-        # the nodes' inertia rows and the sections' strip data, formed once: every sweep
-        # point asks for them several times (in vacuo, flutter at every k, the modal model)
+        # the nodes' inertia rows and strip data, formed once: every sweep point asks for
+        # them several times (in vacuo, flutter at every k, the modal model)
         self._mass_rows = np.array([node.mass_rows() for node in nodes])
         self._mass_rows.setflags(write=False)
-        strips = np.array([strip_data(nodes[i].section) for i in self._sections]).T
-        self._strips = strips.reshape(4, len(self._sections))
+        #: `strip_data` (M, 4) of every node, a store's (0, 0, NaN, NaN): it carries no load
+        self.strips = np.array([NO_STRIP if isinstance(node.section, Store)
+                                else strip_data(node.section) for node in nodes])
+        self.strips.setflags(write=False)
+        self._strips = self.strips[self._sections].T  # (4, sections)
         self._strips.setflags(write=False)
 
     def __call__(self, rows: np.ndarray, rotary: bool = False) -> Operator:
@@ -214,9 +217,7 @@ class SpanFactory:
         (every section's strip as `static_strip`'s, in one batched call; a store carries
         no load)."""
         rows = np.zeros((len(self.nodes), 2, 4))
-        b, a, cla, ac = self._strips
-        rows[self._sections] = np.moveaxis(
-            theory.static_rows(b, a, self.wing.sweep, cla, ac), -1, 0)
+        rows[self._sections] = static_strip_rows(theory, self.wing, self._strips.T)
         return rows
 
     def aero_rows(self, theory, ks: np.ndarray, density: float) -> np.ndarray:
@@ -245,6 +246,18 @@ def static_strip(theory, wing: Wing, section: Wing) -> np.ndarray:
     has them), as those of the uniform wing."""
     return theory.static_rows(section.semichord, section.elastic_axis, wing.sweep,
                               section.lift_slope, section.aerodynamic_center)
+
+
+#: `strip_data` of a store's node: no strip
+NO_STRIP = (0.0, 0.0, np.nan, np.nan)
+
+
+def static_strip_rows(theory, wing: Wing, strips: np.ndarray) -> np.ndarray:
+    """The static load rows (len(strips), 2, 4) per unit q_n of strips (`strip_data` rows
+    (..., 4)) in a local aerodynamic theory, at the wing's sweep, in one batched call:
+    each strip's `static_strip` (its own c_l_alpha and a_c where it has them)."""
+    b, a, cla, ac = np.asarray(strips, dtype=float).T
+    return np.moveaxis(theory.static_rows(b, a, wing.sweep, cla, ac), -1, 0)
 
 
 def strip_data(section: Wing) -> tuple[float, float, float, float]:

@@ -18,7 +18,7 @@ from ..caches import MODAL_MODELS, QUADRATURES, memoized
 from ..errors import SolverError
 from ..io.problem import Problem
 from ..model.planform import Planform, wing_planform
-from ..model.span import span_factory, strip_data
+from ..model.span import span_factory
 from ..model.wing import Wing
 from ..numerics.determinant import null_solutions
 from ..numerics.kernels import eig
@@ -292,8 +292,7 @@ def _span_model(wing: Wing, op, omega: np.ndarray, n_quad: int, aero: dict,
     modes its chain resolves (`model.span.span_factory`)."""
     factory = span_factory(wing, n_chain)
     layout, nodes, l = op.layout, factory.nodes, wing.semispan
-    strips = np.array([strip_data(s) if isinstance(s, Wing) else [0.0, 0.0, np.nan, np.nan]
-                       for s in (node.section for node in nodes)])
+    strips = factory.strips
     key = (op.A0.tobytes(), op.A1.tobytes(), layout.key(), omega.tobytes(), n_quad,
            strips.tobytes())
     hit = MODAL_MODELS.get(key)

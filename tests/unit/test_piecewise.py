@@ -205,6 +205,11 @@ def test_span_factory_rows_formed_once_equal_the_nodes_own(config):
     sections = [n.section for n in factory.nodes if not isinstance(n.section, Store)]
     assert np.array_equal(factory._strips, np.array([strip_data(s) for s in sections]).T,
                           equal_nan=True)
+    stores = [isinstance(n.section, Store) for n in factory.nodes]
+    assert np.array_equal(factory.strips[~np.array(stores)], factory._strips.T, equal_nan=True)
+    assert np.array_equal(factory.strips[np.array(stores)],
+                          np.full((sum(stores), 4), [0.0, 0.0, np.nan, np.nan]), equal_nan=True)
+    assert not factory.strips.flags.writeable and not factory._strips.flags.writeable
 
 
 def test_along_span_interpolates_the_node_matrices():
