@@ -322,6 +322,9 @@ def test_a_basis_that_misses_an_extra_mode_gives_the_same_onset(config, monkeypa
     aeroflut.clear_caches()
     res = aeroflut.flutter(problem, search="modal")
     full = real(problem, problem.analysis.n_modes + modal_search.MODAL_EXTRA + 1)
-    assert res.basis[-2:] == full.frequencies[-2:]  # the second-last extra mode skipped
+    # the second-last extra mode skipped (the extra roots, looked for on the scan's
+    # coarser grid past the certified ones, are the same roots to a few eps)
+    assert res.basis[-2:] == pytest.approx(full.frequencies[-2:], rel=1e-13)
+    assert res.basis[-3] != pytest.approx(full.frequencies[-3], rel=1e-3)
     assert res.search == "modal" and res.verified and not res.notes  # no branch tracked
     assert res.flutter == exact.flutter
