@@ -57,8 +57,9 @@ from ..numerics.counts import (
 from ..numerics.determinant import Determinant, null_solution, secant_det
 from ..numerics.roots import SPLIT, bracketed_real_root, bracketed_real_roots
 
-#: grid points per smallest uncoupled frequency spacing
-POINTS_PER_SPACING = 24
+#: grid points per smallest uncoupled frequency spacing: the scan's sign changes; two
+#: roots within one step (no sign change) are found by the count (`_certified`) [-]
+POINTS_PER_SPACING = 12
 #: the scan starts at this fraction of the lowest reference frequency (`_scan_start`) [-]
 SCAN_START = 1e-3
 #: a natural frequency below this fraction of the wing's elastic frequency scale
@@ -71,13 +72,13 @@ SCAN_START = 1e-3
 #: k_t = 1e-20 N m/rad comes out at (k_t/(I_alpha l))^(1/2) to 2e-16.) [-]
 RIGID_BODY = 1e-7
 #: the scan is counted by the argument principle in pieces of at most this many grid
-#: steps (`_pieces`). The exponential factors of det D wind by about pi per family
-#: spacing (24 grid steps), so by about 2 pi along the top of a piece's ellipse, which
+#: steps (`_pieces`), two family spacings. The exponential factors of det D wind by
+#: about pi per family spacing, so by about 2 pi along the top of a piece's ellipse, which
 #: its 9 first points (`count_zeros_real`) resolve: over the first 60 modes of the
 #: wings of configs/ the phase moves by at most 0.95 pi between two of them (refined
 #: from pi/4 on; a turn hides only from 7 pi/4 on). One ellipse over a long scan
 #: aliases: it counts 30 of the 40 frequencies below 5915 rad/s of the Goland wing [-]
-COUNT_STEPS = 48
+COUNT_STEPS = 2 * POINTS_PER_SPACING
 #: grid points per block of the scan (one batched determinant call), and, once roots
 #: are found, the margin on the points the roots still wanted take at the density of
 #: those found, with the least block (`_block_points`) [-]
@@ -85,7 +86,7 @@ SCAN_BLOCK, BLOCK_MARGIN, BLOCK_MIN = 63, 1.5, 8
 #: the scan's grid steps beyond the last certified root, in steps of the certified part:
 #: the extra roots of a modal basis need sign changes only (a close pair missed there
 #: changes the basis, which no result depends on, `natural_frequencies`'s certified) [-]
-EXTRA_STRIDE = 4
+EXTRA_STRIDE = 2
 #: first points on the ellipse of `_zeros_below` (below the scan's start det D hardly
 #: varies but near a root, and the contour is refined there) [-]
 ZERO_POINTS = 8

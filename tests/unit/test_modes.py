@@ -229,10 +229,11 @@ def test_a_wide_interval_is_counted_in_parts(goland):
 
 
 def test_the_count_costs_no_more_than_one_ellipse(goland):
-    """Counted from zero and in pieces, the six modes of the Goland wing cost 224
-    determinants (252 with the one ellipse from the scan's start)."""
+    """Scanned and counted along one flat ellipse with the sign changes divided out, the
+    six modes of the Goland wing cost 136 determinants (163 counted in pieces; 196 and 224
+    on the grid twice as fine)."""
     aeroflut.clear_caches()
-    assert aeroflut.natural_frequencies(goland, 6).n_det <= 252
+    assert aeroflut.natural_frequencies(goland, 6).n_det <= 150
 
 
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
@@ -267,7 +268,7 @@ def test_a_modal_basis_counts_only_its_branches_modes(config):
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
 def test_a_scan_stops_near_its_last_root(monkeypatch, config):
     """The scan's blocks shortened to the roots still wanted (`modes._block_points`) and
-    its grid coarser past the certified roots (`modes.EXTRA_STRIDE`) find the same nine
+    its grid twice as coarse past the certified roots (`modes.EXTRA_STRIDE`) find the same nine
     modes as full blocks on the fine grid throughout: the six certified the same bits, the
     extra three to a few eps (other brackets of the same roots), for fewer
     determinants."""
