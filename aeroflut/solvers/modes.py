@@ -407,7 +407,9 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
         ls += list(L[1:])
         sa, sb = real_sign(L[:-1]), real_sign(L[1:])
         i = np.flatnonzero((sa == 0) | (sa * sb < 0))
-        if i.size:  # every sign change of the block refined at once
+        if omega_max is None:  # those beyond the roots wanted are not refined
+            i = i[:max(n_scan - len(roots), 0)]
+        if i.size:  # the sign changes of the block refined at once
             roots += list(bracketed_real_roots(f, grid[i], grid[i + 1], L[i], L[i + 1]))
         w_lo, l_lo = grid[-1], L[-1]
         done_n = omega_max is None and len(roots) >= n_scan
@@ -420,7 +422,7 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
     roots = sorted(set(roots))
     xs, ls = np.array(xs), np.array(ls)
     top = len(xs)
-    if certified < n_modes and omega_max is None and roots:
+    if omega_max is None and roots:
         last = roots[min(max(certified - rigid - len(low), 1), len(roots)) - 1]
         top = max(int(np.searchsorted(xs, last, side="right")) + 1, 2)
     w_top, extra = xs[top - 1], [r for r in roots if r >= xs[top - 1]]

@@ -230,10 +230,10 @@ def test_a_wide_interval_is_counted_in_parts(goland):
 
 def test_the_count_costs_no_more_than_one_ellipse(goland):
     """Scanned and counted along one flat ellipse with the sign changes divided out, the
-    six modes of the Goland wing cost 136 determinants (163 counted in pieces; 196 and 224
-    on the grid twice as fine)."""
+    six modes of the Goland wing cost 119 determinants (148 counted in pieces; 196 and 224
+    on the grid twice as fine, each sign change of its last block refined and counted)."""
     aeroflut.clear_caches()
-    assert aeroflut.natural_frequencies(goland, 6).n_det <= 150
+    assert aeroflut.natural_frequencies(goland, 6).n_det <= 130
 
 
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
