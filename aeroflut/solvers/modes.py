@@ -3,15 +3,15 @@
 ``det D(omega^2)`` is real at V = 0. The search scans omega on a grid finer than the
 closest spacing of the uncoupled bending and torsion families, from below the lowest
 frequency the wing's data give (its elastic scale and the rigid rotations on its root
-springs, `_scan_start`), and refines every sign change with Brent's method. Two roots
-inside one grid step (or a double root) give no sign change, so the count is checked by
-the argument principle: ``det D`` is entire in ``p = omega^2`` and, the problem being
-self-adjoint with a positive semi-definite stiffness, all its zeros are real and
-``>= 0``, so the winding of ``log det D`` around an interval is the exact number of
-natural frequencies in it. It is counted from zero: below the scan's start
-(`_zeros_below`; a frequency below `RIGID_BODY` of the elastic scale is a rigid-body
-mode, reported at 0 rad/s as a free root rotation's), then over the scan with its
-sign changes divided out (`counts.count_zeros_deflated`: one flat ellipse, none left
+springs, `_scan_start`), and refines the sign changes of the roots wanted with a
+bracketing secant. Two roots inside one grid step (or a double root) give no sign
+change, so the count is checked by the argument principle: ``det D`` is entire in ``p =
+omega^2`` and, the problem being self-adjoint with a positive semi-definite stiffness,
+all its zeros are real and ``>= 0``, so the winding of ``log det D`` around an interval
+is the exact number of natural frequencies in it. It is counted from zero: below the
+scan's start (`_zeros_below`; a frequency below `RIGID_BODY` of the elastic scale is a
+rigid-body mode, reported at 0 rad/s as a free root rotation's), then over the scan with
+its sign changes divided out (`counts.count_zeros_deflated`: one flat ellipse, none left
 where they are all the roots), else in pieces of `COUNT_STEPS` grid steps (`_pieces`:
 one ellipse of det D itself over the whole scan aliases); where a piece counts more
 roots than sign changes it is bisected on counts until every root is isolated. None is
