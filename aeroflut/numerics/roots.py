@@ -196,7 +196,14 @@ def bracketed_real_roots(
             break
         A, B, FA, FB = a[active], b[active], fa[active], fb[active]
         c = (A * FB - B * FA) / (FB - FA)
-        c = np.where((c > np.minimum(A, B)) & (c < np.maximum(A, B)), c, (A + B) / 2)
+        inside = (c > np.minimum(A, B)) & (c < np.maximum(A, B))
+        # a secant step from the last iterate b that rounds onto it: the point half the
+        # tolerance from b towards a, whose sign closes the bracket to the tolerance or
+        # moves it on (the midpoint would throw the bracket's progress away, and the
+        # retained end, far off, would then be halved towards b, one evaluation a halving)
+        onto_b = ~inside & (np.abs(c - B) <= tol * np.abs(B))
+        c = np.where(inside, c, np.where(onto_b, B + np.sign(A - B) * (tol / 2) * np.abs(B),
+                                         (A + B) / 2))
         fc = _signed_value(logf(c), ref[active])
         side = (fc < 0) != (FB < 0)  # the root is between c and b: b is the retained end
         with np.errstate(over="ignore"):  # fc/FB = inf: m = -inf, so the halving applies

@@ -135,3 +135,25 @@ def test_batched_real_roots_equal_brent():
         bracketed_real_roots(logf, np.array([2.0]), np.array([3.0]))
 
 
+
+
+def test_a_secant_step_that_rounds_onto_the_last_iterate_closes_the_bracket():
+    """f(x) = (x - 1) - d, its root 1 + d between two doubles: the first secant lands on
+    the double next to it, where f is a rounding error, and the next step rounds onto
+    that iterate. The point half the tolerance beyond it closes the bracket: the root to
+    the tolerance in 4 evaluations (the midpoint took 5 here; on the Goland wing with
+    warping restraint its bracket's far end was then halved towards the root, 40
+    evaluations for one frequency, tests/validation/test_limits.py)."""
+    from aeroflut.numerics.roots import bracketed_real_roots
+
+    d = 3e-16
+    calls = []
+
+    def logf(x):
+        x = np.asarray(x, dtype=float)
+        calls.append(x.size)
+        return np.log(((x - 1.0) - d).astype(complex))
+
+    (root,) = bracketed_real_roots(logf, [0.0], [2.0])
+    assert abs(root - (1.0 + d)) <= 4 * np.finfo(float).eps
+    assert sum(calls) <= 4

@@ -58,8 +58,10 @@ def _vlasov_torsion_frequencies(egamma: float, n: int) -> np.ndarray:
 
 
 #: largest ratio of the determinant evaluations of a WR wing (any EGamma) to those of
-#: the same wing with free warping (the cost of the boundary layer) [-]
-WR_BUDGET = 1.5
+#: the same wing with free warping (the cost of the boundary layer; 1.00-1.03 measured:
+#: 1.5 at EGamma = 100 where the bracketing secant's step rounded onto its last iterate
+#: and the bracket was then halved towards it) [-]
+WR_BUDGET = 1.2
 
 
 @pytest.mark.parametrize("egamma", [None, 1e2, 1e-3, 1e-9])
