@@ -214,7 +214,7 @@ class SpanFactory:
 
     def static_rows(self, theory) -> np.ndarray:
         """Static strip-load rows (M, 2, 4) per unit q_n of a local aerodynamic theory
-        (every section's strip as `static_strip`'s, in one batched call; a store carries
+        (every section's strip in one batched call, `static_strip_rows`; a store carries
         no load)."""
         rows = np.zeros((len(self.nodes), 2, 4))
         rows[self._sections] = static_strip_rows(theory, self.wing, self._strips.T)
@@ -240,14 +240,6 @@ class SpanFactory:
         return out
 
 
-def static_strip(theory, wing: Wing, section: Wing) -> np.ndarray:
-    """The static load rows (2, 4) per unit q_n of a section's strip in a local
-    aerodynamic theory (the wing's sweep; the section's own c_l_alpha and a_c where it
-    has them), as those of the uniform wing."""
-    return theory.static_rows(section.semichord, section.elastic_axis, wing.sweep,
-                              section.lift_slope, section.aerodynamic_center)
-
-
 #: `strip_data` of a store's node: no strip
 NO_STRIP = (0.0, 0.0, np.nan, np.nan)
 
@@ -255,7 +247,7 @@ NO_STRIP = (0.0, 0.0, np.nan, np.nan)
 def static_strip_rows(theory, wing: Wing, strips: np.ndarray) -> np.ndarray:
     """The static load rows (len(strips), 2, 4) per unit q_n of strips (`strip_data` rows
     (..., 4)) in a local aerodynamic theory, at the wing's sweep, in one batched call:
-    each strip's `static_strip` (its own c_l_alpha and a_c where it has them)."""
+    each strip's own c_l_alpha and a_c where it has them, the theory's where NaN."""
     b, a, cla, ac = np.asarray(strips, dtype=float).T
     return np.moveaxis(theory.static_rows(b, a, wing.sweep, cla, ac), -1, 0)
 
@@ -425,7 +417,7 @@ class Cantilever:
     def static_rows(self, theory) -> np.ndarray:
         """Static load rows (2, 4) per unit q_n of a local aerodynamic theory
         (`aeroflut.aero.theory.AerodynamicTheory.static_rows`) for the wing's strip."""
-        return static_strip(theory, self.wing, self.wing)
+        return static_strip_rows(theory, self.wing, np.array([strip_data(self.wing)]))[0]
 
     def aero_rows(self, theory, ks: np.ndarray, density: float) -> np.ndarray:
         """Aerodynamic mass rows (len(ks), 2, 4) of a local aerodynamic theory

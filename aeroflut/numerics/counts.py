@@ -182,15 +182,20 @@ def count_zeros_even_deflated(
     return None if count is None else 2 * count
 
 
+def deflation_log(z, zeros, *, even: bool = False) -> np.ndarray:
+    """``log prod_i (z - zeros_i)`` at the points z (``even``: ``log prod_i (z^2 -
+    zeros_i^2)``, the mirror images too): what a deflated count divides out of log f."""
+    z = np.asarray(z, dtype=complex)[..., None]
+    zeros = np.asarray(zeros, dtype=float)
+    return np.sum(np.log(z * z - zeros * zeros if even else z - zeros), axis=-1)
+
+
 def _deflated(logf, zeros, *, even: bool):
     """(deflated, factors): the log of ``f(z) / prod_i (z - zeros_i)`` (``even``:
     ``prod_i (z^2 - zeros_i^2)``, the mirror images too) and the log of the product
     alone, at points z."""
-    zeros = np.asarray(zeros, dtype=float)
-
     def factors(z):
-        z = np.asarray(z, dtype=complex)[..., None]
-        return np.sum(np.log(z * z - zeros * zeros if even else z - zeros), axis=-1)
+        return deflation_log(z, zeros, even=even)
 
     def deflated(z):
         return np.asarray(logf(z), dtype=complex) - factors(z)

@@ -51,7 +51,7 @@ from ..model.atmosphere import equivalent_airspeed
 from ..model.operator import Operator
 from ..model.span import operator_factory
 from ..model.wing import Wing
-from ..numerics.counts import count_zeros_deflated, real_sign
+from ..numerics.counts import count_zeros_deflated, deflation_log, real_sign
 from ..numerics.determinant import Determinant
 from ..numerics.roots import bracketed_real_roots, first_real_root
 from .matched import matched_point
@@ -251,7 +251,7 @@ def _without_growth(F, lam: np.ndarray, L: np.ndarray, zeros=()):
     zeros left out of the fit, the values next to one (a bracket's ends) do not bend P
     towards its logarithmic dip: ``G / prod_i (z - zeros_i)``, the function a deflated
     count follows, is then nearly flat."""
-    dip = np.sum(np.log(np.abs(lam[:, None] - np.asarray(zeros, dtype=float))), axis=1)
+    dip = deflation_log(lam, zeros).real
     y = L.real - dip
     finite = np.isfinite(y)  # not a scan point exactly on a root
     if np.count_nonzero(finite) < 3:

@@ -242,9 +242,9 @@ def test_a_fraction_an_ulp_past_an_end_is_the_end(goland_raw):
 @pytest.mark.parametrize("theory", ["strip", "quasi-steady"])
 def test_a_chains_static_rows_are_its_sections_strips(goland_raw, theory):
     """`SpanFactory.static_rows` (every section's strip in one batched call) gives the
-    bits of each section's own `static_strip`, with a segment's own c_l_alpha and a_c
-    varying along it, a uniform segment on the theory's, a store and sweep."""
-    from aeroflut.model.span import span_factory, static_strip
+    bits of the theory's rows of each section alone, with a segment's own c_l_alpha and
+    a_c varying along it, a uniform segment on the theory's, a store and sweep."""
+    from aeroflut.model.span import span_factory
     from aeroflut.model.wing import Store
 
     raw = copy.deepcopy(goland_raw)
@@ -259,5 +259,27 @@ def test_a_chains_static_rows_are_its_sections_strips(goland_raw, theory):
     rows = factory.static_rows(problem.theory)
     for node, row in zip(factory.nodes, rows, strict=True):
         own = (np.zeros((2, 4)) if isinstance(node.section, Store)
-               else static_strip(problem.theory, problem.wing, node.section))
+               else problem.theory.static_rows(
+                   node.section.semichord, node.section.elastic_axis, problem.wing.sweep,
+                   node.section.lift_slope, node.section.aerodynamic_center))
         assert np.array_equal(row, own) and np.array_equal(np.signbit(row), np.signbit(own))
+
+
+@pytest.mark.parametrize("theory", ["strip", "quasi-steady"])
+@pytest.mark.parametrize("aero", [{}, {"lift_slope": 5.5, "aerodynamic_center": -0.4}])
+def test_a_uniform_wings_static_rows_are_its_strips(goland_raw, theory, aero):
+    """`Cantilever.static_rows` (its one strip through the batched `static_strip_rows`)
+    gives the bits of the theory's rows of the wing's section alone, on the theory's
+    c_l_alpha and a_c or the wing's own, swept."""
+    from aeroflut.model.span import operator_factory
+
+    raw = copy.deepcopy(goland_raw)
+    raw["geometry"]["sweep"] = 25.0
+    raw["aero"] = {"theory": theory, **aero}
+    problem = aeroflut.wing_from_dict(raw)
+    w = problem.wing
+    row = operator_factory(w).static_rows(problem.theory)
+    own = problem.theory.static_rows(w.semichord, w.elastic_axis, w.sweep, w.lift_slope,
+                                     w.aerodynamic_center)
+    assert row.shape == (2, 4)
+    assert np.array_equal(row, own) and np.array_equal(np.signbit(row), np.signbit(own))

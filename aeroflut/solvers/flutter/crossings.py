@@ -46,6 +46,13 @@ def p_factor(damping: float) -> complex | float:
     return 1.0 if damping == 0 else 1 / (1 + 1j * damping)
 
 
+def _log_f(prob: FlutterProblem, ks, omegas, damping: float, precise: bool) -> np.ndarray:
+    """``log f`` at the points (k_i, omega_i) [-, rad/s] in one batched call: ``f(k, omega)
+    = det D(k, omega^2 / (1 + i g_s))``, g_s = ``damping``."""
+    c = p_factor(damping)
+    return prob.logdet_points(ks, [c * (w * w) for w in omegas], precise=precise)
+
+
 def _jacobian(prob: FlutterProblem, x: np.ndarray, *, precise: bool = True,
               damping: float = 0.0, l0: complex | None = None) -> tuple[np.ndarray, complex]:
     """``(J, log f(x))``, ``J = grad f / f`` (complex (2,)) of ``f(k, omega) = det D(k,
@@ -55,11 +62,10 @@ def _jacobian(prob: FlutterProblem, x: np.ndarray, *, precise: bool = True,
     already evaluated (with the same ``precise``)."""
     k, w = x
     dk, dw = DIFF_STEP * k, DIFF_STEP * w
-    c = p_factor(damping)
-    ks, ps = [k, k + dk], [c * (w + dw) ** 2, c * w * w]
+    ks, ws = [k, k + dk], [w + dw, w]
     if l0 is None:
-        ks, ps = [k, *ks], [c * w * w, *ps]
-    L = prob.logdet_points(ks, ps, precise=precise)
+        ks, ws = [k, *ks], [w, *ws]
+    L = _log_f(prob, ks, ws, damping, precise)
     L0, (Lw, Lk) = (L[0], L[1:]) if l0 is None else (l0, L)
     with np.errstate(invalid="ignore", divide="ignore"):  # k = 0: `_newton_step` refuses it
         return np.array([np.expm1(Lk - L0) / dk, np.expm1(Lw - L0) / dw]), L0
@@ -104,8 +110,7 @@ def newton_crossing(prob: FlutterProblem, k0: float, omega0: float, bounds,
         precise = xtol < DIRECT_XTOL and bool(np.all(np.abs(step) <= PRECISE_NEAR * np.abs(x)))
         J = l0 = None
         if kept is not None:  # a chord step: f alone at x, grad f kept
-            l0 = complex(prob.logdet_points([x[0]], [p_factor(damping) * x[1] ** 2],
-                                            precise=precise)[0])
+            l0 = complex(_log_f(prob, [x[0]], [x[1]], damping, precise)[0])
             J = kept[0] * np.exp(kept[1] - l0)
             new = _newton_step(J)
             if new is None or not np.all(np.abs(new) <= CHORD_RATE * np.abs(step)):
