@@ -60,6 +60,7 @@ figures:
 
 # the cost tables, then the sweep's cost growth (fresh `aeroflut sweep` processes)
 bench:
+	$(BIN)/python -m compileall -q aeroflut  # the start-up a user has after `make install`, also where modules changed since
 	$(BIN)/python -m benchmarks.bench
 	$(BIN)/python -m benchmarks.growth
 
