@@ -135,3 +135,21 @@ def test_batched_counts_equal_one_by_one():
     assert many == [count_zeros_real(f, x, y) for x, y in zip(a, b, strict=True)]
     assert many == [2, 4, 3, 1, None]  # the last ends on the zero at 1
     assert count_zeros_real_many(f, [], [], [], []) == []
+
+
+def test_deflation_log_is_the_log_of_the_zeros_product():
+    """`deflation_log`: log prod (z - z_i), and with ``even`` log prod (z^2 - z_i^2), up to
+    multiples of 2 pi i (each factor's principal log); no zeros: 0."""
+    from aeroflut.numerics.counts import deflation_log
+
+    z = np.array([0.3 + 0.2j, -1.5, 2.0 + 1e-3j, 4.0j])
+    zeros = [0.5, 1.25, 3.0]
+    for even, product in ((False, np.prod(z[:, None] - np.array(zeros), axis=1)),
+                          (True, np.prod(z[:, None] ** 2 - np.array(zeros) ** 2, axis=1))):
+        L = deflation_log(z, zeros, even=even)
+        assert np.allclose(np.exp(L), product, rtol=1e-14, atol=0)
+    assert np.array_equal(deflation_log(z, ()), np.zeros(len(z), dtype=complex))
+    # a real point's real part is log |x - r|: what the divergence fit divides out
+    x = np.array([0.0, 0.7, 2.0])
+    assert np.allclose(deflation_log(x, [1.0]).real, np.log(np.abs(x - 1.0)), rtol=1e-15,
+                       atol=0)
