@@ -178,8 +178,8 @@ class SpanFactory:
         self.strips = np.array([NO_STRIP if isinstance(node.section, Store)
                                 else strip_data(node.section) for node in nodes])
         self.strips.setflags(write=False)
-        self._strips = self.strips[self._sections].T  # (4, sections)
-        self._strips.setflags(write=False)
+        self._section_strips = self.strips[self._sections]  # (sections, 4)
+        self._section_strips.setflags(write=False)
 
     def __call__(self, rows: np.ndarray, rotary: bool = False) -> Operator:
         """The operator for load rows (M, 2, 4) of the nodes (`mass_rows`, ...); rotary:
@@ -217,7 +217,7 @@ class SpanFactory:
         (every section's strip in one batched call, `static_strip_rows`; a store carries
         no load)."""
         rows = np.zeros((len(self.nodes), 2, 4))
-        rows[self._sections] = static_strip_rows(theory, self.wing, self._strips.T)
+        rows[self._sections] = static_strip_rows(theory, self.wing, self._section_strips)
         return rows
 
     def aero_rows(self, theory, ks: np.ndarray, density: float) -> np.ndarray:
@@ -227,7 +227,7 @@ class SpanFactory:
         [kg/m^3]."""
         ks = np.asarray(ks, dtype=float)
         sec = self._sections
-        b, a, cla, ac = self._strips  # `strip_data` of every section, formed once
+        b, a, cla, ac = self._section_strips.T  # `strip_data` of every section, formed once
         ratio = b / self.wing.semichord
         k_local = (ks[:, None] * ratio[None, :]).ravel()
         shape = (len(ks), len(sec))

@@ -423,7 +423,7 @@ def _scanned(wing: Wing, det: Determinant, n_modes: int, omega_max: float | None
     xs, ls = np.array(xs), np.array(ls)
     top = len(xs)
     if omega_max is None and roots:
-        last = roots[min(max(certified - rigid - len(low), 1), len(roots)) - 1]
+        last = roots[min(max(n_count, 1), len(roots)) - 1]
         top = max(int(np.searchsorted(xs, last, side="right")) + 1, 2)
     w_top, extra = xs[top - 1], [r for r in roots if r >= xs[top - 1]]
     roots, total, verified = _certified(wing, f, logf, xs[:top], ls[:top],

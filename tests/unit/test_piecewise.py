@@ -203,13 +203,14 @@ def test_span_factory_rows_formed_once_equal_the_nodes_own(config):
     assert np.array_equal(factory.mass_rows(), fresh)
     assert not factory.mass_rows().flags.writeable
     sections = [n.section for n in factory.nodes if not isinstance(n.section, Store)]
-    assert np.array_equal(factory._strips, np.array([strip_data(s) for s in sections]).T,
+    assert np.array_equal(factory._section_strips, np.array([strip_data(s) for s in sections]),
                           equal_nan=True)
     stores = [isinstance(n.section, Store) for n in factory.nodes]
-    assert np.array_equal(factory.strips[~np.array(stores)], factory._strips.T, equal_nan=True)
+    assert np.array_equal(factory.strips[~np.array(stores)], factory._section_strips,
+                          equal_nan=True)
     assert np.array_equal(factory.strips[np.array(stores)],
                           np.full((sum(stores), 4), [0.0, 0.0, np.nan, np.nan]), equal_nan=True)
-    assert not factory.strips.flags.writeable and not factory._strips.flags.writeable
+    assert not factory.strips.flags.writeable and not factory._section_strips.flags.writeable
 
 
 def test_along_span_interpolates_the_node_matrices():
