@@ -118,16 +118,8 @@ def flutter(
     method = method_for(method, problem, "pk", "aeroflut flutter")
     params = _parameters(problem, sensitivity)
     res = FLUTTER_METHODS[method](problem, modes, search, plot is not None)
-    sens = None
-    if params:
-        from ..solvers.sensitivity import flutter_sensitivities
-
-        sens = flutter_sensitivities(res, params)
-    warn_unverified(res)
-    if json_out:
-        emit_json(_with_sensitivities(res.to_dict(), sens))
-    else:
-        typer.echo(text.flutter_text(res, method, sens, convergence_note(res)))
+    _print_result(res, params, "flutter", json_out,
+                  lambda sens: text.flutter_text(res, method, sens, convergence_note(res)))
     # after the result is printed: a failed write never loses it
     _write_flutter_files(res, vg, plot, modes_plot, g_range,
                          source("flutter", config, set_, method=method, modes=modes,
@@ -168,14 +160,27 @@ def _parameters(problem, sensitivity: list[str] | None) -> list:
     return config_parameters(problem, sensitivity)
 
 
-def _with_sensitivities(doc: dict, sens) -> dict:
-    """The JSON document with ``sensitivities`` (and their n_det) when asked for."""
-    if sens is None:
-        return doc
-    from ..io.quantities import with_units
+def _print_result(res, params: list, kind: str, json_out: bool, render) -> None:
+    """Print a flutter or divergence result (``kind``) after its warning if unverified:
+    its JSON document, or ``render(sens)``; ``sens``, the exact sensitivities to the
+    ``params`` of `_parameters` (`solvers.sensitivity`), None without any."""
+    sens = None
+    if params:
+        from ..solvers import sensitivity
 
-    return with_units({**doc, "sensitivities": sens.to_dict(),
-                       "sensitivity_n_det": sens.n_det})
+        solve = {"flutter": sensitivity.flutter_sensitivities,
+                 "divergence": sensitivity.divergence_sensitivities}[kind]
+        sens = solve(res, params)
+    warn_unverified(res)
+    if not json_out:
+        typer.echo(render(sens))
+    elif sens is None:
+        emit_json(res.to_dict())
+    else:
+        from ..io.quantities import with_units
+
+        emit_json(with_units({**res.to_dict(), "sensitivities": sens.to_dict(),
+                              "sensitivity_n_det": sens.n_det}))
 
 
 #: ``divergence --method``: the exact static determinant, or the modal divergence on
@@ -226,16 +231,8 @@ def divergence(
         res = modal_divergence(problem, **({} if modes is None else {"n_modes": modes}))
     else:  # the modal divergence is its divergence solver: convergence checked
         res = divergence_of(problem, n_modes=modes)
-    sens = None
-    if params:
-        from ..solvers.sensitivity import divergence_sensitivities
-
-        sens = divergence_sensitivities(res, params)
-    warn_unverified(res)
-    if json_out:
-        emit_json(_with_sensitivities(res.to_dict(), sens))
-    else:
-        typer.echo(text.divergence_text(res, sens, convergence_note(res)))
+    _print_result(res, params, "divergence", json_out,
+                  lambda sens: text.divergence_text(res, sens, convergence_note(res)))
 
 
 @register
