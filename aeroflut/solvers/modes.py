@@ -20,7 +20,8 @@ missed below the reported bound ``omega_max``.
 Two shortcuts for parametric studies: results are cached by the in-vacuo operator (a sweep
 over aerodynamic data only, sweep angle or density, reuses the modes bit for bit), and
 ``guess`` (the frequencies of a neighbouring wing) replaces the scan by a
-batched secant from each guess; it is accepted only if every root converges, the roots
+batched secant from each guess (to ``rtol``: 1e-10, or `BASIS_RTOL` for a modal basis,
+whose roots only start exact solves); it is accepted only if every root converges, the roots
 stay distinct and in order, none moved by more than `GUESS_MOVE`, and the argument
 principle finds no zero of ``det D`` left once the continued roots are divided out
 (`counts.count_zeros_even_deflated`: det D(omega^2) is even in omega, so a quarter of a
@@ -95,13 +96,16 @@ GUESS_MOVE = 0.1
 #: largest relative change of the in-vacuo operator (`operator_change`) from a wing to a
 #: neighbour that continues its frequencies (`study.sweep_point`); beyond it, the scan [-]
 CONTINUE_CHANGE = 0.05
-#: the continuation's secant: second start (relative offset) and tolerance [-]
+#: the continuation's secant: second start (relative offset) and tolerance (its last
+#: step relative to the root; the root is then within about that step times the one
+#: before) [-]
 SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
-#: the secant's tolerance for the extra roots of a modal basis, which need no certified
-#: accuracy: it mostly stops after its first step, which leaves them within ~1e-8 (5e-9
-#: at most on the bench's sweeps; the step's error is about the product of its starts')
-#: instead of one evaluation more each for 1e-10 [-]
-EXTRA_RTOL = 1e-6
+#: the secant's tolerance for the roots of a modal basis, which are the starts of exact
+#: solves (the flutter searches ask it of all their roots, `natural_frequencies`'s
+#: ``rtol``; the extra roots take it always): it mostly stops after its first step, which
+#: leaves them within ~1e-8 (1.1e-9 at most on the bench's sweeps, whose guesses are
+#: extrapolated from the neighbours) instead of one evaluation more each for 1e-10 [-]
+BASIS_RTOL = 1e-6
 #: continued roots closer than this (relative) are one root taken twice; the count of a
 #: continuation ends this far above the last certified root [-]
 DISTINCT = 1e-6
@@ -298,7 +302,7 @@ def refuse_rigid_body(wing: Wing, solver: str, modes: ModesResult | None = None)
 
 def natural_frequencies(
     wing: Wing | Problem, n_modes: int | None = None, *, omega_max: float | None = None,
-    guess=None, certified: int | None = None,
+    guess=None, certified: int | None = None, rtol: float = SECANT_RTOL,
 ) -> ModesResult:
     """The lowest natural frequencies of the wing, none missed (docs/theory.md section 6.1).
 
@@ -317,6 +321,9 @@ def natural_frequencies(
         would only change the basis, whose crossings are solved and checked on the exact
         determinant (the scan's count winds by about pi per root: three extra roots
         would cost it a third more evaluations)
+    rtol : the continued roots' tolerance [-] (with ``guess``; SECANT_RTOL, or
+        BASIS_RTOL where they are only the starts of exact solves: the flutter searches
+        of a sweep); the extra roots take BASIS_RTOL. A scan refines every root to 4 eps.
     """
     analysis = wing.analysis if isinstance(wing, Problem) else Analysis()
     wing = wing.wing if isinstance(wing, Problem) else wing
@@ -326,29 +333,36 @@ def natural_frequencies(
     op = modal_operator(wing, analysis.n_modes)
     key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, n_modes, certified, omega_max,
            None if op.layout is None else op.layout.key())
+    # a scan's roots serve every request, a continuation's only one to the same tolerance
+    continued_key = key + (rtol,)
     hit = MODES.get(key)
+    if hit is None and guess is not None:
+        hit = MODES.get(continued_key)
     if hit is not None and (hit.verified or guess is not None):
         return replace(hit, n_det=0)
     det = Determinant(op, direct=True)
-    res = None
     if guess is not None and omega_max is None and len(guess) >= n_modes:
-        res = _continued(wing, det, np.asarray(guess[:n_modes], dtype=float), certified)
-    if res is None:
-        res = _scanned(wing, det, n_modes, omega_max, certified)
+        res = _continued(wing, det, np.asarray(guess[:n_modes], dtype=float), certified,
+                         rtol)
+        if res is not None:
+            MODES.put(continued_key, res)
+            return res
+    res = _scanned(wing, det, n_modes, omega_max, certified)
     MODES.put(key, res)
     return res
 
 
 def _continued(wing: Wing, det: Determinant, guess: np.ndarray,
-               certified: int) -> ModesResult | None:
-    """The roots continued from ``guess`` by a batched secant, or None if doubtful; the
-    lowest ``certified`` of them counted (`natural_frequencies`)."""
+               certified: int, rtol: float) -> ModesResult | None:
+    """The roots continued from ``guess`` by a batched secant (the lowest ``certified`` to
+    ``rtol``, the others to BASIS_RTOL), or None if doubtful; those ``certified``
+    counted (`natural_frequencies`)."""
     # det D(omega^2) is real on the real axis (real arithmetic is faster): the secant's
     # iterates only gain rounding-level imaginary parts from the log's phase
     op = det.op
-    rtol = np.where(np.arange(len(guess)) < certified, SECANT_RTOL, EXTRA_RTOL)
+    tolerances = np.where(np.arange(len(guess)) < certified, rtol, max(rtol, BASIS_RTOL))
     w, conv = secant_det(op.A0, op.A1, guess, guess * (1 + SECANT_OFFSET), op.n_disp,
-                         rtol=rtol, squared=True, layout=op.layout, stiff=op.stiff,
+                         rtol=tolerances, squared=True, layout=op.layout, stiff=op.stiff,
                          count=det.count)
     w = w.real
     ok = (np.all(conv) and np.all(w > 0) and np.all(np.diff(w) > DISTINCT * w[1:])

@@ -240,7 +240,7 @@ def test_the_count_costs_no_more_than_one_ellipse(goland):
 def test_a_modal_basis_counts_only_its_branches_modes(config):
     """``certified=6`` of 9 modes (the modal search's basis: MODAL_EXTRA more modes than
     branches) gives the frequencies of the count over all nine, scanned or continued
-    (the continued extra three to `modes.EXTRA_RTOL`'s accuracy), each certified for the
+    (the continued extra three to `modes.BASIS_RTOL`'s accuracy), each certified for the
     lowest six, for fewer evaluations; a guess that skips two roots below the sixth is
     still refused."""
     wing, guess, cold, warm = cold_and_continued(ROOT / "configs" / config,
@@ -263,6 +263,35 @@ def test_a_modal_basis_counts_only_its_branches_modes(config):
     skipped = np.array(guess)[[0, 1, 4, 5, 6, 7, 8]]  # modes 3 and 4 left out
     res = aeroflut.natural_frequencies(wing, 7, guess=skipped, certified=6)
     assert res.verified and res.frequencies == cold.frequencies[:7]
+
+
+@pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
+def test_a_modal_basis_continues_its_roots_to_basis_rtol(config):
+    """A modal basis continued to `modes.BASIS_RTOL` (the flutter searches' ``rtol``) is
+    certified by the same count, within 1e-8 of the scan's roots (about its last secant
+    step times the one before), for at least one evaluation less per certified root.
+    The cache keeps it apart: a scan or a continuation to SECANT_RTOL asked for the same
+    wing does not get it, and a scan's roots serve any continuation."""
+    from aeroflut.solvers import modes
+
+    wing, guess, cold, _ = cold_and_continued(ROOT / "configs" / config,
+                                              "inertia.cg_offset", 0.2, 0.201, 9)
+    aeroflut.clear_caches()
+    tight = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=6)
+    aeroflut.clear_caches()
+    loose = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=6,
+                                         rtol=modes.BASIS_RTOL)
+    assert loose.verified and loose.certified == 6
+    assert np.allclose(loose.frequencies, cold.frequencies, rtol=1e-8, atol=0)
+    assert not np.array_equal(loose.frequencies[:6], tight.frequencies[:6])
+    assert loose.n_det <= tight.n_det - 6
+    again = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=6)
+    assert again.n_det > 0 and again.frequencies == tight.frequencies
+    scanned = aeroflut.natural_frequencies(wing, 9, certified=6)
+    assert scanned.n_det > 0 and scanned.frequencies[:6] == cold.frequencies[:6]
+    served = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=6,
+                                          rtol=modes.BASIS_RTOL)
+    assert served.n_det == 0 and served.frequencies == scanned.frequencies
 
 
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])

@@ -35,7 +35,7 @@ from ...errors import ConfigError, SolverError
 from ...io.problem import SEARCHES, Problem
 from ...numerics.determinant import null_solution
 from ..matched import matched_point
-from ..modes import ModesResult, natural_frequencies, refuse_rigid_body
+from ..modes import BASIS_RTOL, ModesResult, natural_frequencies, refuse_rigid_body
 from .modal_search import MODAL_EXTRA, Unverified, modal_flutter
 from .problem import FlutterProblem
 from .results import Branch, FlutterPoint, FlutterResult, unverified_reason
@@ -57,10 +57,12 @@ def _tracking(prob: FlutterProblem, opts, guess, starts=None):
 
 def _modal(prob: FlutterProblem, opts, guess, starts=None):
     """The modal search on MODAL_EXTRA more modes than branches (the count certifies the
-    branches' modes, `modes.natural_frequencies`'s ``certified``), exact tracking where
-    it is not possible; returns as `_tracking`."""
+    branches' modes, `modes.natural_frequencies`'s ``certified``; continued, its roots to
+    `modes.BASIS_RTOL`: they are the basis and the starts of exact solves), exact
+    tracking where it is not possible; returns as `_tracking`."""
     modes: ModesResult = natural_frequencies(prob.problem, opts.n_modes + MODAL_EXTRA,
-                                             guess=guess, certified=opts.n_modes)
+                                             guess=guess, certified=opts.n_modes,
+                                             rtol=BASIS_RTOL)
     refuse_rigid_body(prob.problem.wing, "flutter", modes)
     prob.count.n += modes.n_det
     try:
