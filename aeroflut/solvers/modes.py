@@ -101,7 +101,7 @@ CONTINUE_CHANGE = 0.05
 #: before) [-]
 SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
 #: the secant's tolerance for the roots of a modal basis, which are the starts of exact
-#: solves (the flutter searches ask it of all their roots, `natural_frequencies`'s
+#: solves (the modal flutter search asks it of all its roots, `natural_frequencies`'s
 #: ``rtol``; the extra roots take it always): it mostly stops after its first step, which
 #: leaves them within ~1e-8 (1.1e-9 at most on the bench's sweeps, whose guesses are
 #: extrapolated from the neighbours) instead of one evaluation more each for 1e-10 [-]
@@ -322,8 +322,8 @@ def natural_frequencies(
         determinant (the scan's count winds by about pi per root: three extra roots
         would cost it a third more evaluations)
     rtol : the continued roots' tolerance [-] (with ``guess``; SECANT_RTOL, or
-        BASIS_RTOL where they are only the starts of exact solves: the flutter searches
-        of a sweep); the extra roots take BASIS_RTOL. A scan refines every root to 4 eps.
+        BASIS_RTOL where they are only the starts of exact solves: the modal flutter
+        search of a sweep); the extra roots take BASIS_RTOL. A scan refines every root to 4 eps.
     """
     analysis = wing.analysis if isinstance(wing, Problem) else Analysis()
     wing = wing.wing if isinstance(wing, Problem) else wing
