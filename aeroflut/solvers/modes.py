@@ -102,7 +102,7 @@ CONTINUE_CHANGE = 0.05
 SECANT_OFFSET, SECANT_RTOL = 1e-7, 1e-10
 #: the secant's tolerance for the roots of a modal basis, which are the starts of exact
 #: solves (the modal flutter search asks it of all its roots, `natural_frequencies`'s
-#: ``rtol``; the extra roots take it always): it mostly stops after its first step, which
+#: ``rtol``; the extra roots take it at least): it mostly stops after its first step, which
 #: leaves them within ~1e-8 (1.1e-9 at most on the bench's sweeps, whose guesses are
 #: extrapolated from the neighbours) instead of one evaluation more each for 1e-10 [-]
 BASIS_RTOL = 1e-6
@@ -323,7 +323,8 @@ def natural_frequencies(
         would cost it a third more evaluations)
     rtol : the continued roots' tolerance [-] (with ``guess``; SECANT_RTOL, or
         BASIS_RTOL where they are only the starts of exact solves: the modal flutter
-        search of a sweep); the extra roots take BASIS_RTOL. A scan refines every root to 4 eps.
+        search of a sweep); the extra roots take the looser of rtol and BASIS_RTOL. A scan
+        refines every root to 4 eps.
     """
     analysis = wing.analysis if isinstance(wing, Problem) else Analysis()
     wing = wing.wing if isinstance(wing, Problem) else wing
@@ -333,11 +334,12 @@ def natural_frequencies(
     op = modal_operator(wing, analysis.n_modes)
     key = (op.A0.tobytes(), op.A1.tobytes(), op.n_disp, n_modes, certified, omega_max,
            None if op.layout is None else op.layout.key())
-    # a scan's roots serve every request, a continuation's only one to the same tolerance
+    # a scan's roots serve every request (unverified, only a continuation), a
+    # continuation's only a continuation to the same tolerance
     continued_key = key + (rtol,)
     hit = MODES.get(key)
-    if hit is None and guess is not None:
-        hit = MODES.get(continued_key)
+    if guess is not None and (hit is None or not hit.verified):
+        hit = MODES.get(continued_key) or hit
     if hit is not None and (hit.verified or guess is not None):
         return replace(hit, n_det=0)
     det = Determinant(op, direct=True)

@@ -43,7 +43,7 @@ from ..io.quantities import units_for
 from ..limits import MAX_STATIONS
 from ..model.atmosphere import equivalent_airspeed
 from ..model.flight import dynamic_pressures
-from ..model.operator import section_factory
+from ..model.operator import OperatorFactory
 from ..model.pieces import section_at
 from ..model.span import SpanFactory, operator_factory, static_strip_rows, strip_data
 from ..numerics.chain_solutions import solve
@@ -350,7 +350,7 @@ def _span_solution(factory: SpanFactory, theory: AerodynamicTheory, op, qn: floa
     rhs[-1] = 1.0
     Y, condition = solve(A, augmented, rhs, eta)
     sections = [section_at(wing, e * wing.semispan) for e in eta]
-    observe = np.array([section_factory(s, op.scale).observe for s in sections])
+    observe = np.array([OperatorFactory(s, scale=op.scale).observe for s in sections])
     rows = static_strip_rows(theory, wing, np.array([strip_data(s) for s in sections]))
     rigid_lift = float(factory.quadrature() @ (qn * node_rows[:, 0, 1] * alpha_n))
     return Y[:n].real, condition, observe, rows, rigid_lift

@@ -267,7 +267,7 @@ def test_a_modal_basis_counts_only_its_branches_modes(config):
 
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])
 def test_a_modal_basis_continues_its_roots_to_basis_rtol(config):
-    """A modal basis continued to `modes.BASIS_RTOL` (the flutter searches' ``rtol``) is
+    """A modal basis continued to `modes.BASIS_RTOL` (the modal search's ``rtol``) is
     certified by the same count, within 1e-8 of the scan's roots (about its last secant
     step times the one before), for at least one evaluation less per certified root.
     The cache keeps it apart: a scan or a continuation to SECANT_RTOL asked for the same
@@ -292,6 +292,27 @@ def test_a_modal_basis_continues_its_roots_to_basis_rtol(config):
     served = aeroflut.natural_frequencies(wing, 9, guess=guess, certified=6,
                                           rtol=modes.BASIS_RTOL)
     assert served.n_det == 0 and served.frequencies == scanned.frequencies
+
+
+def test_an_unverified_scan_does_not_hide_a_cached_continuation(monkeypatch):
+    """A continuation cached to its tolerance is served to the next continuation of the
+    same wing even after a cold request left an unverified scan there."""
+    from dataclasses import replace
+
+    from aeroflut.solvers import modes
+
+    wing, guess, _, _ = cold_and_continued(ROOT / "configs" / "goland.yaml",
+                                           "inertia.cg_offset", 0.2, 0.201, 6)
+    aeroflut.clear_caches()
+    continued = aeroflut.natural_frequencies(wing, 6, guess=guess, rtol=modes.BASIS_RTOL)
+    assert continued.verified and continued.n_det > 0
+    scan = modes._scanned
+    monkeypatch.setattr(modes, "_scanned",
+                        lambda *a: replace(scan(*a), verified=False, reason="a test"))
+    assert not aeroflut.natural_frequencies(wing, 6).verified
+    again = aeroflut.natural_frequencies(wing, 6, guess=guess, rtol=modes.BASIS_RTOL)
+    assert again.verified and again.n_det == 0
+    assert again.frequencies == continued.frequencies
 
 
 @pytest.mark.parametrize("config", ["goland.yaml", "goland_wr_shear.yaml"])

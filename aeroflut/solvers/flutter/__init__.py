@@ -93,8 +93,10 @@ def flutter(problem: Problem, *, n_modes: int | None = None, speed_max: float | 
     `FlutterResult.basis`, continued instead of scanned (`modes.natural_frequencies`).
     ``starts``: predicted crossings {(mode, onset): (k [-], omega [rad/s])}, e.g.
     extrapolated from neighbouring wings' (`studies.study.sweep_point`): the modal
-    search's Newton starts from them (`modal_search`); the results do not depend on
-    either (a crossing is polished from its rounded root, `crossings.polish`).
+    search's Newton starts from them (`modal_search`); the crossings do not depend on
+    either (a crossing is polished from its rounded root, `crossings.polish`). The
+    natural frequencies the modal search continues are its basis's, to about 1e-8
+    (`modes.BASIS_RTOL`).
 
     With ``aero.compressibility: prandtl-glauert`` the flutter point is matched
     (`solvers.matched`): the lift-curve slope is that of the flutter speed's own normal
